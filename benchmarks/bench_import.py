@@ -29,10 +29,13 @@ SUBCOMMANDS = [
     "paper",
     "tunnel",
     "tunnel reduce",
+    "tunnel blockage",
     "scale",
     "aircraft",
     "aircraft show",
-]
+    "aircraft list",
+    "aircraft export",
+]  # every command and subcommand (tests/test_startup.py checks what each --help imports)
 
 
 def _cli(args: list[str]) -> list[str]:
@@ -84,7 +87,7 @@ def main(argv: list[str] | None = None) -> None:
             f"  {name:34s} {1e3 * min(values):6.0f} ms {1e3 * statistics.median(values):5.0f} ms"
             f" {min(values) / reference:6.1f}"
         )
-    for name in ("import gffsim", "gffsim --help"):
+    for name in ("import gffsim", "gffsim --help", *(f"gffsim {w} --help" for w in SUBCOMMANDS)):
         best = min(times[name])
         verdict = "within" if best <= GOAL_S else "OVER"
         print(f"goal: {name} best {1e3 * best:.0f} ms, {verdict} {1e3 * GOAL_S:.0f} ms")

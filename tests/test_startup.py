@@ -169,6 +169,24 @@ def test_every_commands_help_lists_each_of_its_options(capsys, path):
         assert record is not None and record[1] and record[1].split()[0] in out, (path, option)
 
 
+# what no command's --help may load: it prints text, and each of these costs 0.2 to 1 s to import
+HELP_MUST_NOT_LOAD = ("scipy", "matplotlib", "numba", "dask", "distributed")
+
+
+@pytest.mark.parametrize("path", PATHS, ids=" ".join)
+def test_no_commands_help_loads_scipy_matplotlib_or_numba(path):
+    """A fresh ``gffsim <command> --help`` for every command and subcommand: the help is
+    printed, and none of the heavy numeric or plotting libraries is imported (``gffsim tunnel
+    --help`` loaded scipy.stats and scipy.special through the wind-tunnel modules)."""
+    modules, done = modules_after(
+        f"from gffsim.cli import main\ncode = main({[*path, '--help']!r})\nassert code == 0, code"
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith(f"Usage: gffsim {' '.join(path)}"), done.stdout[:200]
+    loaded = sorted(name for name in modules if name.split(".")[0] in HELP_MUST_NOT_LOAD)
+    assert loaded == [], (path, loaded[:10])
+
+
 def test_the_deferred_options_show_the_library_and_the_vehicle_values(capsys):
     """--aircraft and --turbulence-ramp read their values on first use: the help shows the
     shipped model files and the ramp's range, and a default still applies when omitted."""

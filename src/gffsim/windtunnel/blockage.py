@@ -16,8 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import k1 as bessel_k1
-from scipy.special import zeta
 
 from gffsim.windtunnel.geometry import ChartFactors, TestModel, Tunnel
 
@@ -205,6 +203,9 @@ def doublet_tunnel_factor(width_over_height: float) -> float:
     float
         tau = C^1.5 / (4 pi) * sum' [-]; 0.7188 for a square section.
     """
+    from scipy.special import k1 as bessel_k1  # here, not at the top: `gffsim tunnel --help`
+    from scipy.special import zeta  # needs no scipy
+
     ratio = float(width_over_height)
     breadth, height = ratio, 1.0  # only the shape matters
     # column m = 0 (images straight above and below): sum_{n != 0} 1/|n H|^3 = 2 zeta(3) / H^3

@@ -1,9 +1,9 @@
 """Lift-curve analysis: fits with honest intervals, linear range, stall, polar, Cm, repeatability.
 
-Pure and array-based (numpy and scipy.stats). The fits broadcast over leading axes, so a
-thousand synthetic data sets are fitted in one call. Intervals are t-based (least squares with
-the residual variance; e.g. Montgomery & Runger, *Applied Statistics and Probability for
-Engineers*, ch. 11-12). Several runs are pooled with a random offset per run
+Pure and array-based (numpy, and scipy.stats on first use). The fits broadcast over leading
+axes, so a thousand synthetic data sets are fitted in one call. Intervals are t-based (least
+squares with the residual variance; e.g. Montgomery & Runger, *Applied Statistics and
+Probability for Engineers*, ch. 11-12). Several runs are pooled with a random offset per run
 (:func:`fit_runs`), so that run-to-run scatter widens the intervals instead of being ignored;
 the linear range is found by significance tests that scale with the noise
 (:func:`detect_linear_range`).
@@ -17,7 +17,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import stats
 
 __all__ = [
     "DEFAULT_LINEAR_FALSE_ALARM",
@@ -39,6 +38,26 @@ __all__ = [
     "linear_range_is_minimum",
     "repeatability",
 ]
+
+
+# scipy.stats is imported in these two, where it is used, not at the top: `gffsim tunnel
+# --help` loads this module and needs no scipy (it costs about 0.6 s to import).
+
+
+def _t_quantile(probability: float, dof: ArrayLike) -> Any:
+    """Student's t quantile (``scipy.stats.t.ppf``) at ``probability`` for ``dof`` degrees of
+    freedom [-]; a float for a scalar ``dof``, an array for an array."""
+    from scipy import stats
+
+    return stats.t.ppf(probability, dof)
+
+
+def _f_survival(value: float, dof_numerator: int, dof_denominator: int) -> Any:
+    """Survival function 1 - F of the F distribution (``scipy.stats.f.sf``) [-]."""
+    from scipy import stats
+
+    return stats.f.sf(value, dof_numerator, dof_denominator)
+
 
 DEFAULT_LINEAR_FALSE_ALARM = 0.05  # chance of cutting a straight, noisy lift curve short [-]
 NOISE_FLOOR_CL = 1e-6  # smallest residual standard deviation of C_L used (noise-free data) [-]
@@ -87,7 +106,7 @@ class LinearFit:
     @property
     def t_value(self) -> float:
         """Two-sided 95 % Student-t quantile for n - 2 degrees of freedom [-]."""
-        return float(stats.t.ppf(0.5 + CONFIDENCE / 2.0, self.dof))
+        return float(_t_quantile(0.5 + CONFIDENCE / 2.0, self.dof))
 
     @property
     def slope_ci(self) -> NDArray[np.float64]:
@@ -281,11 +300,11 @@ def detect_linear_range(
         x_new, y_new = a_sorted[..., k], c_sorted[..., k]
         leverage = 1.0 / k + (x_new - fit.x_mean) ** 2 / fit.x_spread
         s = np.maximum(fit.residual_std, noise_floor)
-        limit = float(stats.t.ppf(1.0 - level / 2.0, k - 2)) * s * np.sqrt(1.0 + leverage)
+        limit = float(_t_quantile(1.0 - level / 2.0, k - 2)) * s * np.sqrt(1.0 + leverage)
         miss = np.abs(y_new - fit.predict(x_new))
         ok = (miss <= limit) & (
             _curvature_t(a_sorted[..., : k + 1], c_sorted[..., : k + 1], noise_floor)
-            <= float(stats.t.ppf(1.0 - level / 2.0, k + 1 - 3))
+            <= float(_t_quantile(1.0 - level / 2.0, k + 1 - 3))
         )
         if tolerance is not None:
             ok &= miss <= tolerance
@@ -579,13 +598,13 @@ class PooledFit:
     @property
     def slope_ci(self) -> NDArray[np.float64]:
         """95 % confidence interval of the slope, shape (..., 2) [1/rad]."""
-        half = float(stats.t.ppf(0.5 + CONFIDENCE / 2.0, self.slope_dof)) * self.slope_se
+        half = float(_t_quantile(0.5 + CONFIDENCE / 2.0, self.slope_dof)) * self.slope_se
         return np.stack([self.slope - half, self.slope + half], axis=-1)
 
     @property
     def intercept_ci(self) -> NDArray[np.float64]:
         """95 % confidence interval of C_L0, shape (..., 2) [-]."""
-        half = float(stats.t.ppf(0.5 + CONFIDENCE / 2.0, self.intercept_dof)) * self.intercept_se
+        half = float(_t_quantile(0.5 + CONFIDENCE / 2.0, self.intercept_dof)) * self.intercept_se
         return np.stack([self.intercept - half, self.intercept + half], axis=-1)
 
     def predict(self, x: ArrayLike) -> NDArray[np.float64]:
@@ -616,7 +635,7 @@ class PooledFit:
         numpy.ndarray
             Lower and upper bounds [-].
         """
-        t = float(stats.t.ppf(0.5 + CONFIDENCE / 2.0, self.intercept_dof))
+        t = float(_t_quantile(0.5 + CONFIDENCE / 2.0, self.intercept_dof))
         half = t * np.sqrt(self._mean_line_variance(x))
         centre = self.predict(x)
         return np.stack([centre - half, centre + half], axis=-1)
@@ -652,11 +671,11 @@ class PooledFit:
             second = s2 * np.maximum(1.0 - leverage, 0.0)
             variance = first + second
             dof = variance**2 / (first**2 / (m - 1) + second**2 / self.slope_dof)
-            t = stats.t.ppf(0.5 + CONFIDENCE / 2.0, dof)
+            t = _t_quantile(0.5 + CONFIDENCE / 2.0, dof)
         else:
             sigma_b = self.run_to_run_std or 0.0
             variance = sigma_b**2 + s2 + self._mean_line_variance(x)
-            t = stats.t.ppf(0.5 + CONFIDENCE / 2.0, self.slope_dof)
+            t = _t_quantile(0.5 + CONFIDENCE / 2.0, self.slope_dof)
         half = t * np.sqrt(variance)
         centre = self.predict(x)
         return np.stack([centre - half, centre + half], axis=-1)
@@ -908,7 +927,7 @@ def repeatability(
         one, *_ = np.linalg.lstsq(single, cl, rcond=None)
         sse_one = float(np.sum((cl - single @ one) ** 2))
         f_value = (sse_one - sse) / (n_runs - 1) / max(s2, np.finfo(float).tiny)
-        p_value = float(stats.f.sf(f_value, n_runs - 1, dof))
+        p_value = float(_f_survival(f_value, n_runs - 1, dof))
 
     def test(i: int, others: list[int]) -> tuple[float, float, float]:
         """(offset, score, limit) of run i against the runs ``others``; NaN if untestable."""
@@ -918,13 +937,13 @@ def repeatability(
             if len(others) < 2:
                 return diff, float("nan"), float("nan")
             variance = float(np.var(intercepts[others], ddof=1)) * inflate
-            limit = float(stats.t.ppf(0.5 + OFFSET_CONFIDENCE / 2.0, len(others) - 1))
+            limit = float(_t_quantile(0.5 + OFFSET_CONFIDENCE / 2.0, len(others) - 1))
         else:
             weights = np.zeros(design.shape[1])
             weights[others] = -1.0 / len(others)
             weights[i] = 1.0
             variance = run_to_run_std**2 * inflate + float(weights @ covariance @ weights)
-            limit = float(stats.t.ppf(0.5 + OFFSET_CONFIDENCE / 2.0, dof))
+            limit = float(_t_quantile(0.5 + OFFSET_CONFIDENCE / 2.0, dof))
         if diff == 0.0:
             score = 0.0
         else:
@@ -958,7 +977,7 @@ def repeatability(
     # so some run is flagged exactly when sigma_b < max_i sigma_b*, and that run is the argmax.
     threshold, threshold_run = float("nan"), None
     if n_runs >= 3:
-        limit_stated = float(stats.t.ppf(0.5 + OFFSET_CONFIDENCE / 2.0, dof))
+        limit_stated = float(_t_quantile(0.5 + OFFSET_CONFIDENCE / 2.0, dof))
         threshold = 0.0
         for i in range(n_runs):
             others = [j for j in range(n_runs) if j != i]
