@@ -49,7 +49,12 @@ from numpy.typing import NDArray
 
 import gffsim
 from gffsim.aircraft.model import Aircraft
-from gffsim.atmosphere import GAS_CONSTANT_JPKGK, GRAVITY_MPS2, SEA_LEVEL_PRESSURE_PA
+from gffsim.atmosphere import (
+    GAS_CONSTANT_JPKGK,
+    GRAVITY_MPS2,
+    SEA_LEVEL_PRESSURE_PA,
+    density_kgpm3,
+)
 from gffsim.inputs import PiecewiseConstant
 from gffsim.trim import TrimResult
 
@@ -350,8 +355,9 @@ class JSBSimAircraft:
         # JSBSim's US 1976 atmosphere has a sea-level pressure of 2116.228 psf (101,325.5 Pa) and
         # a molar mass of air of 28.9645 g/mol (USSA 1976: 101,325 Pa and 28.9644): its density
         # is 8e-6 above gffsim's. Temperatures agree (518.67 R = 288.15 K), so scaling the
-        # sea-level pressure by R_JSBSim / R_USSA76 makes p / (R T) agree at every altitude
-        # (to 1e-9 over the flight: the lapse exponent g0 / (R L) keeps JSBSim's R).
+        # sea-level pressure by R_JSBSim / R_USSA76 makes p / (R T) agree to 3e-8 at 100 m (the
+        # lapse exponent g0 / (R L) keeps JSBSim's R); :meth:`start` then matches the density
+        # at the start altitude exactly (JSBSim's pressure is proportional to the sea-level one).
         jsbsim_gas_constant = JSBSIM_RSTAR / JSBSIM_AIR_MOLAR_MASS
         self.fdm["atmosphere/P-sl-psf"] = (
             SEA_LEVEL_PRESSURE_PA * jsbsim_gas_constant / GAS_CONSTANT_JPKGK / PSF_PA
@@ -387,6 +393,11 @@ class JSBSimAircraft:
         fdm[THRUST_PROPERTY] = float(u[gffsim.Input.THRUST]) / LBF_N
         if not fdm.run_ic():
             raise RuntimeError("JSBSim refused the initial conditions")
+        density = fdm["atmosphere/rho-slugs_ft3"] * SLUG_KG / FT_M**3
+        wanted = float(density_kgpm3(x[gffsim.State.ALTITUDE]))
+        if abs(density / wanted - 1.0) > 1e-14:  # see __init__; once per altitude
+            fdm["atmosphere/P-sl-psf"] = fdm["atmosphere/P-sl-psf"] * wanted / density
+            fdm.run_ic()
         names = (
             "simulation/integrator/rate/rotational",
             "simulation/integrator/rate/translational",
@@ -535,6 +546,7 @@ def crosscheck(
     integrators: str = "ab4",
     timing: str = "split",
     sample_every: int = 10,
+    jsbsim_aircraft: Aircraft | None = None,
 ) -> tuple[JSBSimRun, NDArray[np.float64]]:
     """Fly the doublet in JSBSim and in gffsim (rtol 1e-12) from the same gffsim trim.
 
@@ -550,6 +562,13 @@ def crosscheck(
         JSBSim's fixed step [s].
     integrators
         JSBSim integrators (``"default"`` or ``"ab4"``).
+    timing
+        How inputs are set before JSBSim's frames (:func:`frame_inputs`).
+    sample_every
+        Compare every k-th JSBSim step.
+    jsbsim_aircraft
+        A different aircraft for JSBSim to fly (to show that the check sees a difference);
+        None for the same one.
 
     Returns
     -------
@@ -559,7 +578,8 @@ def crosscheck(
     aircraft = aircraft if aircraft is not None else gffsim.load_aircraft()
     trimmed = gffsim.trim(aircraft, airspeed_mps, altitude_m)
     manoeuvre = default_doublet()
-    with jsbsim_folder(aircraft, trim_altitude_m=altitude_m) as root:
+    flown_aircraft = jsbsim_aircraft if jsbsim_aircraft is not None else aircraft
+    with jsbsim_folder(flown_aircraft, trim_altitude_m=altitude_m) as root:
         flown = JSBSimAircraft(root, step_s=step_s, integrators=integrators, timing=timing).fly(
             trimmed, duration_s, manoeuvre, sample_every=sample_every
         )
