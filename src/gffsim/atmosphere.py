@@ -10,6 +10,7 @@ isothermal lower stratosphere (216.65 K, up to 20 km geopotential).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -84,18 +85,28 @@ def geopotential_altitude_m(altitude_m: ArrayLike) -> NDArray[np.float64]:
     numpy.ndarray
         Geopotential altitude [m'].
     """
-    h = np.asarray(altitude_m, dtype=float)
-    return EARTH_RADIUS_M * h / (EARTH_RADIUS_M + h)  # eq 18
+    return _geopotential(np.asarray(altitude_m, dtype=float))
 
 
-def _temperature_pressure(altitude_m: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+# The three functions below are the compiled kernels' atmosphere too (gffsim.dynamics.kernel):
+# they take floats or arrays and use only arithmetic and NumPy ufuncs, so numba compiles them
+# unchanged and NumPy runs them over a batch.
+
+
+def _geopotential(altitude_m: Any) -> Any:
+    """H = r0 h / (r0 + h) [m'] (USSA 1976 eq 18), for a float or an array."""
+    return EARTH_RADIUS_M * altitude_m / (EARTH_RADIUS_M + altitude_m)  # eq 18
+
+
+def _temperature_pressure(altitude_m: Any) -> tuple[Any, Any]:
     """Temperature [K] and pressure [Pa], without a range check (USSA 1976 eqs 23, 33a, 33b).
 
     One branch-free expression covers both layers: the troposphere law (eq 33a) is evaluated at
     min(H, 11 km), and the isothermal law (eq 33b) multiplies it by
     exp(-g0 max(H - 11 km, 0) / (R T_11)), which is 1 below the tropopause.
+    Takes a float or an array of geometric altitudes [m].
     """
-    geopotential = geopotential_altitude_m(altitude_m)
+    geopotential = _geopotential(altitude_m)
     temperature = SEA_LEVEL_TEMPERATURE_K + LAPSE_RATE_KPM * np.minimum(
         geopotential, TROPOPAUSE_GEOPOTENTIAL_M
     )  # eq 23
@@ -127,6 +138,11 @@ def density_kgpm3(altitude_m: ArrayLike) -> NDArray[np.float64]:
     numpy.ndarray
         Density [kg/m^3].
     """
+    return _density(np.asarray(altitude_m, dtype=float))
+
+
+def _density(altitude_m: Any) -> Any:
+    """rho = p / (R T) [kg/m^3] for a float or an array of geometric altitudes [m]."""
     temperature, pressure = _temperature_pressure(altitude_m)
     return pressure / (GAS_CONSTANT_JPKGK * temperature)
 

@@ -1,0 +1,101 @@
+"""The one compiled place: numba versions of the kernel functions and loops, made on first use.
+
+The kernel functions (:mod:`gffsim.dynamics.kernel`, the atmosphere's density) and the loops
+(:mod:`gffsim.integrator`) are plain Python that NumPy can run. :func:`compiled` makes numba
+copies of them: each function is cloned with a namespace in which its callees are the compiled
+copies, and compiled with ``cache=True``, so a machine compiles each kernel once and later
+processes load it from numba's cache. The cached names carry a digest of the source files, so an
+edited kernel is never served from a stale cache.
+
+Nothing imports numba until :func:`compiled` is called: commands that do not simulate never
+pay for it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import types
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+__all__ = ["available", "compiled"]
+
+# (module, function, parallel) in dependency order: callees first
+_FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
+    ("gffsim.atmosphere", "_geopotential", False),
+    ("gffsim.atmosphere", "_temperature_pressure", False),
+    ("gffsim.atmosphere", "_density", False),
+    ("gffsim.dynamics.kernel", "air_relative", False),
+    ("gffsim.dynamics.kernel", "still_air", False),
+    ("gffsim.dynamics.kernel", "flow", False),
+    ("gffsim.dynamics.kernel", "body_loads", False),
+    ("gffsim.dynamics.kernel", "rigid_rates", False),
+    ("gffsim.dynamics.kernel", "observe", False),
+    ("gffsim.dynamics.kernel", "limit_margins", False),
+    ("gffsim.dynamics.kernel", "_shifted", False),
+    ("gffsim.dynamics.kernel", "rk4_step", False),
+    ("gffsim.integrator", "_extremes", False),
+    ("gffsim.integrator", "path_loop", False),
+    ("gffsim.integrator", "batch_loop", True),
+)
+
+
+@cache
+def available() -> bool:
+    """True when numba can be imported here."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _digest(modules: list[types.ModuleType]) -> str:
+    """A short hash of the source files of the compiled functions."""
+    sha = hashlib.sha256()
+    for module in modules:
+        sha.update(Path(str(module.__file__)).read_bytes())
+    return sha.hexdigest()[:12]
+
+
+@cache
+def compiled() -> types.SimpleNamespace:
+    """The compiled functions, by name (``compiled().batch_loop``).
+
+    Returns
+    -------
+    types.SimpleNamespace
+        numba dispatchers; each compiles (or loads from the cache) on its first call.
+
+    Raises
+    ------
+    ImportError
+        If numba is not installed.
+    """
+    import numba
+
+    modules = {name: importlib.import_module(name) for name, _, _ in _FUNCTIONS}
+    digest = _digest(list(modules.values()))
+    namespaces: dict[str, dict[str, Any]] = {
+        name: {**vars(module), "prange": numba.prange} for name, module in modules.items()
+    }
+    dispatchers: dict[str, Any] = {}
+    for module_name, function_name, parallel in _FUNCTIONS:
+        original = getattr(modules[module_name], function_name)
+        clone = types.FunctionType(
+            original.__code__,
+            namespaces[module_name],
+            function_name,
+            original.__defaults__,
+            original.__closure__,
+        )
+        clone.__module__ = module_name
+        clone.__qualname__ = f"{function_name}_{digest}"  # a new cache entry per source
+        dispatchers[function_name] = numba.njit(cache=True, parallel=parallel)(clone)
+    for namespace in namespaces.values():  # callees resolve to the compiled copies
+        for function_name, dispatcher in dispatchers.items():
+            if function_name in namespace:
+                namespace[function_name] = dispatcher
+    return types.SimpleNamespace(**dispatchers)

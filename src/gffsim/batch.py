@@ -1,0 +1,405 @@
+"""Many aircraft at once: fixed-step RK4 over a batch, with streaming reductions.
+
+:func:`simulate_batch` flies N aircraft, each with its own parameters, start state, base inputs
+and turbulence, through the same manoeuvre, in one compiled kernel parallel over aircraft
+(:mod:`gffsim.integrator`, compiled by numba; NumPy when numba is absent, with the same
+numbers). It keeps per aircraft only what a Monte Carlo needs: the peak and minimum of every
+output of the observation model (:data:`OUTPUT_NAMES`), the final state, why and when the flight
+stopped, and full time histories for the aircraft that ask for them. Memory so stays bounded:
+about 300 bytes per aircraft, plus the histories, plus the turbulence of one chunk of aircraft.
+
+The grid is shared: fixed steps of at most ``step_s`` that end on every switch of the
+manoeuvre, as in :func:`gffsim.simulate.simulate` for a sampled input. At 10 ms steps the
+20 s doublet of the GFF stays within 1e-9 rad in alpha of the adaptive reference.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gffsim import _numba
+from gffsim.aircraft.model import Aircraft
+from gffsim.dynamics.kernel import OUTPUT_NAMES, OUTPUT_UNITS, STOP_REASONS, kernel_parameters
+from gffsim.errors import InputError
+from gffsim.inputs import PiecewiseConstant, Sampled, zero
+from gffsim.integrator import batch_loop_numpy, stage_times, step_grid
+from gffsim.trim import TrimResult
+
+__all__ = [
+    "BACKENDS",
+    "MAX_AIRCRAFT",
+    "MAX_GRID_STEPS",
+    "OUTPUT_NAMES",
+    "OUTPUT_UNITS",
+    "STEP_RANGE_S",
+    "STOP_REASONS",
+    "BatchResult",
+    "simulate_batch",
+]
+
+BACKENDS = ("auto", "numba", "numpy")
+STEP_RANGE_S = (1e-4, 0.05)  # fixed step [s]: 0.1 ms to 50 ms
+MAX_AIRCRAFT = 1_000_000  # per call; memory is about 300 B each plus histories
+MAX_GRID_STEPS = 10_000_000  # steps of one flight
+MAX_HISTORY_BYTES = 2 * 2**30
+_CHUNK = 1024  # aircraft per call of the loop (bounds the turbulence arrays)
+_REASONS = (*STOP_REASONS, "diverged (a state became infinite or NaN)")
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """What :func:`simulate_batch` keeps of N flights.
+
+    Attributes
+    ----------
+    grid_s
+        The integration grid [s], shape ``(n + 1,)``.
+    reductions
+        ``"<output>_max"`` and ``"<output>_min"`` for every output of :data:`OUTPUT_NAMES`
+        (units of :data:`OUTPUT_UNITS`), each of shape ``(N,)``: the peak and minimum at the
+        step ends up to the stop.
+    final_states
+        The state at the stop (or the end), shape ``(N, 6)`` [SI, rad].
+    stop_code
+        0 for a completed flight, else the index in :attr:`STOP_REASONS`-like ``stop_reason``.
+    stop_time_s
+        When each flight ended [s], shape ``(N,)``.
+    history_index
+        Which aircraft have a history, shape ``(K,)``.
+    history_time_s
+        Times of the history samples [s], shape ``(n_h,)``.
+    histories
+        Outputs of :data:`OUTPUT_NAMES` at those times, shape ``(K, n_h, 12)``; after a stop
+        the rows are NaN (see :attr:`history_length`).
+    """
+
+    grid_s: NDArray[np.float64]
+    reductions: dict[str, NDArray[np.float64]]
+    final_states: NDArray[np.float64]
+    stop_code: NDArray[np.int64]
+    stop_time_s: NDArray[np.float64]
+    history_index: NDArray[np.int64]
+    history_time_s: NDArray[np.float64]
+    histories: NDArray[np.float64]
+
+    @property
+    def count(self) -> int:
+        """Number of aircraft N."""
+        return int(self.stop_code.size)
+
+    @property
+    def stop_reason(self) -> NDArray[np.str_]:
+        """Why each flight ended: ``"completed"`` or the limit, shape ``(N,)``."""
+        return np.asarray(_REASONS, dtype=str)[self.stop_code]
+
+    @property
+    def completed(self) -> NDArray[np.bool_]:
+        """True for the flights that reached the end, shape ``(N,)``."""
+        return self.stop_code == 0
+
+    @property
+    def history_length(self) -> NDArray[np.int64]:
+        """How many history samples of each saved history are flown (the rest are NaN)."""
+        return np.sum(np.isfinite(self.histories[:, :, 0]), axis=1)
+
+    def history(self, name: str) -> NDArray[np.float64]:
+        """One output of the saved histories, shape ``(K, n_h)``.
+
+        Parameters
+        ----------
+        name
+            An output of :data:`OUTPUT_NAMES`, e.g. ``"alpha_rad"``.
+        """
+        if name not in OUTPUT_NAMES:
+            raise InputError(f"unknown output {name!r}; the outputs are {', '.join(OUTPUT_NAMES)}")
+        return self.histories[:, :, OUTPUT_NAMES.index(name)]
+
+    def summary(self) -> dict[str, NDArray[Any]]:
+        """One column per quantity, one row per aircraft: the reductions, stop and final state."""
+        columns: dict[str, NDArray[Any]] = dict(self.reductions)
+        columns["stop_reason"] = self.stop_reason
+        columns["stop_time_s"] = self.stop_time_s
+        for j, name in enumerate(
+            (
+                "airspeed_mps",
+                "alpha_rad",
+                "theta_rad",
+                "pitch_rate_radps",
+                "altitude_m",
+                "distance_m",
+            )
+        ):
+            columns[f"final_{name}"] = self.final_states[:, j]
+        return columns
+
+    def __repr__(self) -> str:
+        done = int(self.completed.sum())
+        return (
+            f"BatchResult({self.count} aircraft, {self.grid_s.size - 1} steps to "
+            f"{self.grid_s[-1]:g} s: {done} completed, {self.count - done} stopped early; "
+            f"{self.history_index.size} histories)"
+        )
+
+
+def _parameters(aircraft: Aircraft | Sequence[Aircraft]) -> NDArray[np.float64]:
+    if isinstance(aircraft, Aircraft):
+        return kernel_parameters(aircraft)
+    rows = [kernel_parameters(a) for a in aircraft]
+    if not rows:
+        raise InputError("simulate_batch needs at least one aircraft")
+    return np.vstack(rows)
+
+
+def _starts(
+    start: TrimResult | Sequence[TrimResult] | ArrayLike,
+    base_inputs: ArrayLike | None,
+    count: int,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Start states (N, 6) and base inputs (N, 2)."""
+    if isinstance(start, TrimResult):
+        states, base = start.state[None, :], start.inputs[None, :]
+    elif isinstance(start, Sequence) and start and isinstance(start[0], TrimResult):
+        states = np.array([t.state for t in start])  # type: ignore[union-attr]
+        base = np.array([t.inputs for t in start])  # type: ignore[union-attr]
+    else:
+        states = np.atleast_2d(np.asarray(start, dtype=float))
+        if base_inputs is None:
+            raise InputError("base_inputs (elevator_rad, thrust_N) are required with start states")
+        base = np.atleast_2d(np.asarray(base_inputs, dtype=float))
+    if base_inputs is not None:
+        base = np.atleast_2d(np.asarray(base_inputs, dtype=float))
+    if states.shape[-1] != 6 or states.shape[0] not in (1, count):
+        raise InputError(f"start states must have shape (6,) or ({count}, 6), got {states.shape}")
+    if base.shape[-1] != 2 or base.shape[0] not in (1, count):
+        raise InputError(f"base_inputs must have shape (2,) or ({count}, 2), got {base.shape}")
+    states = np.ascontiguousarray(np.broadcast_to(states, (count, 6)))
+    base = np.ascontiguousarray(np.broadcast_to(base, (count, 2)))
+    if not (np.all(np.isfinite(states)) and np.all(np.isfinite(base))):
+        raise InputError("start states and base inputs must be finite")
+    if np.any(states[:, 0] <= 0):
+        raise InputError("every start state needs a positive airspeed")
+    return states, base
+
+
+def _history_rows(histories: int | Sequence[int], count: int) -> NDArray[np.int64]:
+    if isinstance(histories, int | np.integer):
+        if not 0 <= histories <= count:
+            raise InputError(f"histories = {histories} must be 0 to the number of aircraft {count}")
+        return np.arange(int(histories), dtype=np.int64)
+    rows = np.asarray(histories, dtype=np.int64).reshape(-1)
+    if rows.size and (rows.min() < 0 or rows.max() >= count or np.unique(rows).size != rows.size):
+        raise InputError(f"histories must be distinct aircraft indices 0 to {count - 1}")
+    return rows
+
+
+def _backend(name: str) -> str:
+    if name not in BACKENDS:
+        raise InputError(f"backend = {name!r} must be one of {', '.join(BACKENDS)}")
+    if name == "numba" and not _numba.available():
+        raise InputError("backend 'numba' needs numba: pip install numba")
+    if name == "auto":
+        return "numba" if _numba.available() else "numpy"
+    return name
+
+
+def simulate_batch(
+    aircraft: Aircraft | Sequence[Aircraft],
+    start: TrimResult | Sequence[TrimResult] | ArrayLike,
+    duration_s: float,
+    *,
+    base_inputs: ArrayLike | None = None,
+    elevator: PiecewiseConstant | Sampled | None = None,
+    thrust: PiecewiseConstant | Sampled | None = None,
+    turbulence: str | None = None,
+    seeds: ArrayLike | None = None,
+    turbulence_ramp_s: float = 5.0,
+    step_s: float = 0.01,
+    histories: int | Sequence[int] = 0,
+    history_every: int = 1,
+    backend: str = "auto",
+    min_airspeed_mps: float = 5.0,
+    ground_altitude_m: float = 0.0,
+) -> BatchResult:
+    """Fly N aircraft through one manoeuvre with fixed-step RK4; keep reductions per aircraft.
+
+    Parameters
+    ----------
+    aircraft
+        One aircraft (N set by ``start``), a sequence of N aircraft, or a stacked batch
+        (:meth:`gffsim.parameters.ParameterSet.batch`).
+    start
+        A :class:`~gffsim.trim.TrimResult` for all, a sequence of N of them, or start states of
+        shape ``(N, 6)`` (then ``base_inputs`` is required).
+    duration_s
+        Length of every flight [s], positive.
+    base_inputs
+        Elevator [rad] and thrust [N] held, shape ``(2,)`` or ``(N, 2)``; default the trims'.
+    elevator, thrust
+        Increments over the base inputs [rad] and [N], the same for every aircraft: a manoeuvre
+        or samples (held or linear); None holds the base.
+    turbulence
+        Dryden intensity ``"light"``, ``"moderate"`` or ``"severe"``, or None for still air.
+    seeds
+        Turbulence seed of each aircraft, shape ``(N,)`` (with turbulence): aircraft i meets
+        the same gusts in any batch, alone or in any chunk.
+    turbulence_ramp_s
+        Raised-cosine ramp-in of the turbulence [s].
+    step_s
+        Longest step [s], 1e-4 to 0.05; steps also end on every switch of the inputs.
+    histories
+        How many aircraft (the first K) keep full histories, or their indices.
+    history_every
+        Keep every k-th grid point in the histories, 1 or more.
+    backend
+        ``"numba"``, ``"numpy"``, or ``"auto"`` (numba when installed).
+    min_airspeed_mps
+        Airspeed below which a flight stops [m/s].
+    ground_altitude_m
+        Ground altitude [m]; descending through it stops a flight.
+
+    Returns
+    -------
+    BatchResult
+        Reductions, final states, stop reasons and times, and the histories asked for.
+
+    Raises
+    ------
+    InputError
+        For a duration, step or count outside its range, inputs of the wrong shape, or
+        histories that would need more than 2 GiB.
+    """
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise InputError(f"duration_s = {duration_s:g} must be a positive number")
+    low, high = STEP_RANGE_S
+    if not (math.isfinite(step_s) and low <= step_s <= high):
+        raise InputError(f"step_s = {step_s:g} is outside {low:g} to {high:g} s")
+    if int(history_every) != history_every or history_every < 1:
+        raise InputError(f"history_every = {history_every} must be a whole number, 1 or more")
+    if not (math.isfinite(min_airspeed_mps) and min_airspeed_mps >= 0):
+        raise InputError(f"min_airspeed_mps = {min_airspeed_mps:g} must be 0 or more")
+    if not math.isfinite(ground_altitude_m):
+        raise InputError(f"ground_altitude_m = {ground_altitude_m:g} must be finite")
+    chosen = _backend(backend)
+    params = _parameters(aircraft)
+    count = params.shape[0]
+    if isinstance(start, Sequence) and not isinstance(start, str) and count == 1:
+        count = len(start)
+    elif not isinstance(start, TrimResult | Sequence) and count == 1:
+        count = int(np.atleast_2d(np.asarray(start, dtype=float)).shape[0])
+    if count > MAX_AIRCRAFT:
+        raise InputError(f"{count} aircraft: the limit per call is {MAX_AIRCRAFT}")
+    if params.shape[0] not in (1, count):
+        raise InputError(f"{params.shape[0]} aircraft but {count} starts")
+    params = np.ascontiguousarray(np.broadcast_to(params, (count, params.shape[1])))
+    states, base = _starts(start, base_inputs, count)
+
+    elevator_signal = elevator if elevator is not None else zero()
+    thrust_signal = thrust if thrust is not None else zero()
+    switches = np.union1d(elevator_signal.breakpoints_s, thrust_signal.breakpoints_s)
+    inner = switches[(switches > 0) & (switches < duration_s)]
+    if duration_s / step_s + inner.size > MAX_GRID_STEPS:
+        raise InputError(
+            f"duration_s / step_s = {duration_s / step_s:.3g} steps; the limit is "
+            f"{MAX_GRID_STEPS:.3g}"
+        )
+    grid = step_grid(np.concatenate(([0.0], inner, [float(duration_s)])), step_s)
+    steps = grid.size - 1
+    commands = np.empty((1, steps, 3, 2))
+    for s, times in enumerate(stage_times(grid)):
+        commands[0, :, s, 0] = elevator_signal(times)
+        commands[0, :, s, 1] = thrust_signal(times)
+
+    rows = _history_rows(histories, count)
+    history_points = steps // int(history_every) + 1
+    if rows.size * history_points * len(OUTPUT_NAMES) * 8.0 > MAX_HISTORY_BYTES:
+        raise InputError(
+            f"{rows.size} histories of {history_points} samples need more than "
+            f"{MAX_HISTORY_BYTES / 2**30:g} GiB: save fewer or raise history_every"
+        )
+    slot = np.full(count, -1, dtype=np.int64)
+    slot[rows] = np.arange(rows.size)
+    history_store = np.full((rows.size, history_points, len(OUTPUT_NAMES)), np.nan)
+
+    windy = turbulence is not None
+    seed_array = None
+    if windy:
+        if seeds is None:
+            raise InputError("turbulence needs a seed per aircraft (seeds)")
+        seed_array = np.asarray(seeds, dtype=np.int64).reshape(-1)
+        if seed_array.size != count:
+            raise InputError(f"seeds has {seed_array.size} entries for {count} aircraft")
+
+    reductions = np.empty((count, 2 * len(OUTPUT_NAMES)))
+    final = np.empty((count, 6))
+    stop_code = np.empty(count, dtype=np.int64)
+    stop_time = np.empty(count)
+    loop = _numba.compiled().batch_loop if chosen == "numba" else batch_loop_numpy
+    for first in range(0, count, _CHUNK):
+        part = slice(first, min(first + _CHUNK, count))
+        if turbulence is not None and seed_array is not None:
+            wind = _gusts_on_grid(
+                grid, states[part], turbulence, seed_array[part], turbulence_ramp_s
+            )
+        else:
+            wind = np.empty((1, 0, 2))
+        chunk_slot = slot[part]
+        loop(
+            params[part],
+            states[part],
+            base[part],
+            grid,
+            commands,
+            wind,
+            windy,
+            float(ground_altitude_m),
+            float(min_airspeed_mps),
+            np.ascontiguousarray(chunk_slot),
+            int(history_every),
+            reductions[part],
+            final[part],
+            stop_code[part],
+            stop_time[part],
+            history_store,
+        )
+    names = [f"{name}_max" for name in OUTPUT_NAMES] + [f"{name}_min" for name in OUTPUT_NAMES]
+    return BatchResult(
+        grid_s=grid,
+        reductions={name: reductions[:, j].copy() for j, name in enumerate(names)},
+        final_states=final,
+        stop_code=stop_code,
+        stop_time_s=stop_time,
+        history_index=rows,
+        history_time_s=grid[:: int(history_every)][:history_points],
+        histories=history_store,
+    )
+
+
+def _gusts_on_grid(
+    grid: NDArray[np.float64],
+    states: NDArray[np.float64],
+    intensity: str,
+    seeds: NDArray[np.int64],
+    ramp_s: float,
+) -> NDArray[np.float64]:
+    """Dryden gusts of each aircraft at every step end and middle, shape ``(N, 2 n + 1, 2)``."""
+    from gffsim.turbulence import dryden_gusts
+
+    times = np.empty(2 * grid.size - 1)
+    times[0::2] = grid
+    times[1::2] = 0.5 * (grid[:-1] + grid[1:])
+    return np.ascontiguousarray(
+        dryden_gusts(
+            times,
+            airspeed_mps=states[:, 0],
+            altitude_m=states[:, 4],
+            intensity=intensity,
+            seeds=seeds,
+            ramp_s=ramp_s,
+        )
+    )

@@ -1,0 +1,356 @@
+"""The equations of motion, the observation model and the RK4 step in kernel form.
+
+Everything the compiled integrator runs lives here, written once in a form that both numba and
+NumPy execute: every function takes floats *or* arrays of aircraft, uses only arithmetic and
+NumPy ufuncs, and returns tuples. numba compiles these functions unchanged for one aircraft at a
+time (:mod:`gffsim._numba`); NumPy runs the same source over a whole batch at once, with states
+as tuples of arrays. The two paths so give the same numbers, to rounding.
+
+Layouts
+-------
+- A state ``z`` is indexable as ``z[0] .. z[5]``: airspeed V [m/s], alpha [rad], theta [rad],
+  pitch rate q [rad/s], altitude h [m], distance x [m] (the :class:`~gffsim.dynamics.State`
+  order).
+- The parameters ``p`` are indexable as ``p[P_MASS] ..`` (:data:`PARAMETER_LAYOUT`): one row of
+  :func:`kernel_parameters` for one aircraft, or its transpose (``p[k]`` an array over aircraft).
+- The air-relative flow ``air`` is ``(V_air [m/s], alpha_air [rad], cos alpha_air,
+  sin alpha_air)``, from :func:`air_relative`, or ``(V, alpha, cos alpha, sin alpha)`` in still
+  air. It is computed once per evaluation and shared by the forces, the observations and the
+  stop events.
+
+Sources: COB-2021-1010 eqs 9-19, with eq 10's thrust term of the corrected sign
+``-F_T sin(alpha)`` (Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed.,
+eq 2.5-5); the forces are resolved in body axes and projected on the axes of the inertial
+velocity, which gives eqs 9 and 10 exactly in still air and the air-relative forces in wind.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gffsim.atmosphere import GRAVITY_MPS2, _density
+
+if TYPE_CHECKING:
+    from gffsim.aircraft.model import Aircraft
+
+__all__ = [
+    "OUTPUT_NAMES",
+    "OUTPUT_UNITS",
+    "PARAMETER_LAYOUT",
+    "STOP_REASONS",
+    "air_relative",
+    "kernel_parameters",
+    "limit_margins",
+    "observe",
+    "rigid_rates",
+    "rk4_step",
+]
+
+# the kernel's parameter vector: Aircraft attribute (or property) of each entry
+PARAMETER_LAYOUT: tuple[str, ...] = (
+    "mass_kg",
+    "inertia_yy_kgm2",
+    "mean_chord_m",
+    "wing_area_m2",
+    "induced_drag_factor",
+    "cd0",
+    "cl0",
+    "cl_alpha_per_rad",
+    "cm0",
+    "cm_alpha_per_rad",
+    "cm_q_per_rad",
+    "cm_delta_e_per_rad",
+    "thrust_offset_z_m",
+    "alpha_min_rad",
+    "alpha_max_rad",
+)
+(
+    P_MASS,
+    P_INERTIA,
+    P_CHORD,
+    P_AREA,
+    P_INDUCED,
+    P_CD0,
+    P_CL0,
+    P_CL_ALPHA,
+    P_CM0,
+    P_CM_ALPHA,
+    P_CM_Q,
+    P_CM_DE,
+    P_THRUST_Z,
+    P_ALPHA_MIN,
+    P_ALPHA_MAX,
+) = range(len(PARAMETER_LAYOUT))
+
+OUTPUT_NAMES: tuple[str, ...] = (
+    "airspeed_mps",
+    "alpha_rad",
+    "theta_rad",
+    "pitch_rate_radps",
+    "altitude_m",
+    "nz_g",
+    "ax_mps2",
+    "az_mps2",
+    "pitch_accel_radps2",
+    "gamma_rad",
+    "air_airspeed_mps",
+    "air_alpha_rad",
+)
+"""The outputs y = h(t, x, u, theta) of :func:`observe`, in order."""
+OUTPUT_UNITS: tuple[str, ...] = (
+    "m/s",
+    "rad",
+    "rad",
+    "rad/s",
+    "m",
+    "g",
+    "m/s^2",
+    "m/s^2",
+    "rad/s^2",
+    "rad",
+    "m/s",
+    "rad",
+)
+
+STOP_REASONS: tuple[str, ...] = (
+    "completed",
+    "ground contact",
+    "alpha above the model's validity range",
+    "alpha below the model's validity range",
+    "airspeed collapsed",
+)
+"""Stop codes of the integrator: index 0 is a completed run, 1-4 the limits of
+:func:`limit_margins` in its order."""
+
+GROUND_TOLERANCE_M = 1e-6  # a run may start exactly on the ground (trim at 0 m)
+ALPHA_TOLERANCE_RAD = 1e-9  # or exactly on an alpha limit
+
+
+def kernel_parameters(aircraft: Aircraft) -> NDArray[np.float64]:
+    """The kernel's parameter rows of an aircraft or a stacked batch, shape ``(N, 15)``.
+
+    Parameters
+    ----------
+    aircraft
+        One aircraft (N = 1) or a batch from :func:`gffsim.aircraft.stack_aircraft`.
+
+    Returns
+    -------
+    numpy.ndarray
+        One row per aircraft in :data:`PARAMETER_LAYOUT` order, SI units and radians.
+    """
+    columns = []
+    for name in PARAMETER_LAYOUT:
+        source = aircraft.aero if hasattr(aircraft.aero, name) else aircraft
+        columns.append(np.atleast_1d(np.asarray(getattr(source, name), dtype=float)))
+    count = max(c.size for c in columns)
+    return np.column_stack([np.broadcast_to(c, (count,)) for c in columns])
+
+
+def air_relative(airspeed_mps: Any, alpha_rad: Any, gust_u_mps: Any, gust_w_mps: Any) -> Any:
+    """The air-relative flow ``(V_air, alpha_air, cos alpha_air, sin alpha_air)``.
+
+    The air mass moves at (u_g, w_g) along body x and z (down); the aircraft's velocity in body
+    axes is (V cos alpha, V sin alpha), so the flow the wing meets is (u - u_g, w - w_g).
+
+    Parameters
+    ----------
+    airspeed_mps, alpha_rad
+        Inertial speed V [m/s] and angle of attack alpha [rad] (the states).
+    gust_u_mps, gust_w_mps
+        Air-mass velocity along body x and z [m/s].
+
+    Returns
+    -------
+    tuple
+        V_air [m/s], alpha_air [rad], cos and sin of alpha_air [-].
+    """
+    u_air = airspeed_mps * np.cos(alpha_rad) - gust_u_mps
+    w_air = airspeed_mps * np.sin(alpha_rad) - gust_w_mps
+    speed = np.sqrt(u_air * u_air + w_air * w_air)
+    return speed, np.arctan2(w_air, u_air), u_air / speed, w_air / speed
+
+
+def still_air(airspeed_mps: Any, alpha_rad: Any) -> Any:
+    """The air-relative flow in still air: ``(V, alpha, cos alpha, sin alpha)``."""
+    return airspeed_mps, alpha_rad, np.cos(alpha_rad), np.sin(alpha_rad)
+
+
+def body_loads(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, p: Any) -> Any:
+    """Force along body x and z [N] (aerodynamic plus thrust) and pitching moment [N m].
+
+    C_L = C_L0 + C_La alpha_air (eq 18); C_D = C_D0 + k C_L^2 (eq 17);
+    C_m = C_m0 + C_ma alpha_air + C_mde delta_e + C_mq q c / (2 V_air) (eqs 19 and 16);
+    q_bar = rho V_air^2 / 2 (eq 15); the moment adds F_T Z_E (eq 12). Lift and drag act normal
+    and opposite to the air-relative velocity.
+    """
+    air_speed, air_alpha, cos_air, sin_air = air[0], air[1], air[2], air[3]
+    qs = 0.5 * _density(z[4]) * air_speed * air_speed * p[P_AREA]  # eq 15
+    cl = p[P_CL0] + p[P_CL_ALPHA] * air_alpha  # eq 18
+    cd = p[P_CD0] + p[P_INDUCED] * cl * cl  # eq 17
+    cm = (  # eq 19, with the damping term D of eq 16 folded in
+        p[P_CM0]
+        + p[P_CM_ALPHA] * air_alpha
+        + p[P_CM_DE] * elevator_rad
+        + 0.5 * p[P_CHORD] * p[P_CM_Q] * z[3] / air_speed
+    )
+    lift, drag = qs * cl, qs * cd
+    force_x = thrust_N + lift * sin_air - drag * cos_air
+    force_z = -lift * cos_air - drag * sin_air
+    moment = qs * p[P_CHORD] * cm + thrust_N * p[P_THRUST_Z]  # eq 12
+    return force_x, force_z, moment
+
+
+def rigid_rates(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, p: Any) -> Any:
+    """State derivatives of COB-2021-1010 eqs 9-14, as a tuple of six.
+
+    The body-axis force is projected on the axes of the inertial velocity: along it for eq 9,
+    normal to it for eq 10, whose thrust term so has the corrected sign -F_T sin(alpha).
+
+    Parameters
+    ----------
+    z
+        State (see the module documentation).
+    air
+        Air-relative flow from :func:`air_relative` or :func:`still_air`.
+    elevator_rad, thrust_N
+        Elevator deflection [rad] and thrust [N] acting on the airframe.
+    mass_kg
+        Mass [kg].
+    p
+        Parameters in :data:`PARAMETER_LAYOUT`.
+
+    Returns
+    -------
+    tuple
+        dV/dt [m/s^2], dalpha/dt [rad/s], dtheta/dt [rad/s], dq/dt [rad/s^2], dh/dt [m/s],
+        dx/dt [m/s].
+    """
+    airspeed, alpha, theta, pitch_rate = z[0], z[1], z[2], z[3]
+    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, p)
+    cos_alpha, sin_alpha = np.cos(alpha), np.sin(alpha)
+    along = force_x * cos_alpha + force_z * sin_alpha  # thrust cos(alpha) - drag, still air
+    normal = force_z * cos_alpha - force_x * sin_alpha  # -thrust sin(alpha) - lift, still air
+    gamma = theta - alpha
+    sin_gamma, cos_gamma = np.sin(gamma), np.cos(gamma)
+    return (
+        along / mass_kg - GRAVITY_MPS2 * sin_gamma,  # eq 9
+        pitch_rate + (normal / mass_kg + GRAVITY_MPS2 * cos_gamma) / airspeed,  # eq 10
+        pitch_rate,  # eq 11
+        moment / p[P_INERTIA],  # eq 12
+        airspeed * sin_gamma,  # eq 13
+        airspeed * cos_gamma,  # eq 14
+    )
+
+
+def observe(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, p: Any) -> Any:
+    """The outputs y = h(t, x, u, theta) of :data:`OUTPUT_NAMES`, as a tuple of twelve.
+
+    a_x and a_z are the specific force along body x and z (what body-axis accelerometers at the
+    centre of gravity read) [m/s^2]; n_z = -a_z / g [g]; the pitch acceleration is eq 12.
+
+    Parameters
+    ----------
+    z, air, elevator_rad, thrust_N, mass_kg, p
+        As for :func:`rigid_rates`.
+
+    Returns
+    -------
+    tuple
+        V, alpha, theta, q, h, n_z, a_x, a_z, qdot, gamma, V_air, alpha_air (units of
+        :data:`OUTPUT_UNITS`).
+    """
+    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, p)
+    accel_z = force_z / mass_kg
+    return (
+        z[0],
+        z[1],
+        z[2],
+        z[3],
+        z[4],
+        -accel_z / GRAVITY_MPS2,
+        force_x / mass_kg,
+        accel_z,
+        moment / p[P_INERTIA],
+        z[2] - z[1],
+        air[0],
+        air[1],
+    )
+
+
+def limit_margins(z: Any, air: Any, ground_m: Any, min_airspeed_mps: Any, p: Any) -> Any:
+    """Distance to each stop limit, positive while the flight may go on (order of STOP_REASONS).
+
+    Ground contact (altitude), alpha above and below the model's validity range and the
+    airspeed floor; alpha and airspeed are the air-relative values the aerodynamics see. A run
+    may start exactly on a limit (small tolerances).
+    """
+    return (
+        z[4] - ground_m + GROUND_TOLERANCE_M,
+        p[P_ALPHA_MAX] + ALPHA_TOLERANCE_RAD - air[1],
+        air[1] - (p[P_ALPHA_MIN] - ALPHA_TOLERANCE_RAD),
+        air[0] - min_airspeed_mps,
+    )
+
+
+def flow(z: Any, gust_u_mps: Any, gust_w_mps: Any, windy: bool) -> Any:
+    """The air-relative flow at a state: :func:`air_relative`, or :func:`still_air` if calm."""
+    if windy:
+        return air_relative(z[0], z[1], gust_u_mps, gust_w_mps)
+    return still_air(z[0], z[1])
+
+
+def _shifted(z: Any, scale: Any, k: Any) -> Any:
+    """z + scale * k, element by element, for six-element tuples."""
+    return (
+        z[0] + scale * k[0],
+        z[1] + scale * k[1],
+        z[2] + scale * k[2],
+        z[3] + scale * k[3],
+        z[4] + scale * k[4],
+        z[5] + scale * k[5],
+    )
+
+
+def rk4_step(
+    z: Any,
+    step_s: Any,
+    elevator: Any,
+    thrust: Any,
+    gust_u: Any,
+    gust_w: Any,
+    windy: bool,
+    mass_kg: Any,
+    p: Any,
+) -> Any:
+    """One classical fourth-order Runge-Kutta step of the rigid aircraft.
+
+    ``elevator``, ``thrust``, ``gust_u`` and ``gust_w`` are triples: the value at the step's
+    start, its middle, and its end (or just before it, for a held input).
+
+    Returns
+    -------
+    tuple
+        The new state and the four stage derivatives ``(z_new, k1, k2, k3, k4)``.
+    """
+    half = 0.5 * step_s
+    k1 = rigid_rates(z, flow(z, gust_u[0], gust_w[0], windy), elevator[0], thrust[0], mass_kg, p)
+    z2 = _shifted(z, half, k1)
+    k2 = rigid_rates(z2, flow(z2, gust_u[1], gust_w[1], windy), elevator[1], thrust[1], mass_kg, p)
+    z3 = _shifted(z, half, k2)
+    k3 = rigid_rates(z3, flow(z3, gust_u[1], gust_w[1], windy), elevator[1], thrust[1], mass_kg, p)
+    z4 = _shifted(z, step_s, k3)
+    k4 = rigid_rates(z4, flow(z4, gust_u[2], gust_w[2], windy), elevator[2], thrust[2], mass_kg, p)
+    sixth = step_s / 6.0
+    z_new = (
+        z[0] + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
+        z[1] + sixth * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
+        z[2] + sixth * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]),
+        z[3] + sixth * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
+        z[4] + sixth * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
+        z[5] + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]),
+    )
+    return z_new, k1, k2, k3, k4

@@ -1,0 +1,444 @@
+"""Fixed-step RK4 over one aircraft or a batch: the loops that numba compiles.
+
+Two loops, each in the form numba compiles (:mod:`gffsim._numba`) and plain Python runs:
+
+- :func:`path_loop` flies one aircraft and keeps every step (states and stage derivatives, for
+  the continuous extension of :func:`gffsim.simulate.simulate`);
+- :func:`batch_loop` flies N aircraft, in parallel over aircraft, and keeps per aircraft only
+  streaming reductions (peak and minimum of every output of
+  :func:`gffsim.dynamics.kernel.observe`), the final state, the stop code and time, and a full
+  history for the aircraft that ask for one.
+
+:func:`batch_loop_numpy` is the NumPy path of :func:`batch_loop`: the same kernel functions over
+arrays of aircraft, for machines without numba. It gives the same numbers to rounding.
+
+Inputs on the grid
+------------------
+``commands`` has shape ``(Nc, n, 3, 2)``: for each step, the elevator [rad] and thrust [N]
+increments over the aircraft's base inputs (``base``, shape ``(N, 2)``) at its start, its
+middle and just before its end (for a held input, three equal values), shared by all aircraft
+(Nc = 1) or one set per aircraft. ``wind`` has shape ``(Nw, 2 n + 1, 2)``: the
+air-mass velocity along body x and z [m/s] at every step end and middle, or ``(Nw, 0, 2)`` for
+still air.
+
+A stop limit (:data:`gffsim.dynamics.kernel.STOP_REASONS`) is checked at every step end. The
+batch loop then stops that aircraft; its stop time is where the margin, linear between the
+step's ends, reaches zero. (simulate refines it on the continuous extension.)
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gffsim.dynamics.kernel import (
+    OUTPUT_NAMES,
+    P_MASS,
+    STOP_REASONS,
+    flow,
+    limit_margins,
+    observe,
+    rk4_step,
+)
+
+__all__ = [
+    "DIVERGED",
+    "batch_loop",
+    "batch_loop_numpy",
+    "path_loop",
+    "stage_times",
+    "step_grid",
+]
+
+prange = range  # numba.prange in the compiled copy (gffsim._numba)
+
+DIVERGED = len(STOP_REASONS)
+"""Stop code of a run whose state became infinite or NaN."""
+_OUTPUTS = len(OUTPUT_NAMES)
+
+
+def step_grid(edges_s: NDArray[np.float64], max_step_s: float) -> NDArray[np.float64]:
+    """Step ends: each span between consecutive ``edges_s`` cut into equal steps of at most
+    ``max_step_s`` [s], so that every edge (an input switch) is a step end.
+
+    Parameters
+    ----------
+    edges_s
+        Increasing times [s], the first 0 and the last the duration.
+    max_step_s
+        Longest step [s], positive.
+
+    Returns
+    -------
+    numpy.ndarray
+        The grid [s], shape ``(n + 1,)``.
+    """
+    edges = np.asarray(edges_s, dtype=float)
+    spans = np.maximum(np.ceil(np.diff(edges) / max_step_s * (1 - 1e-12)), 1).astype(np.int64)
+    span = np.repeat(np.arange(spans.size), spans)
+    first = np.cumsum(spans) - spans  # index of each span's first step
+    within = np.arange(span.size) - first[span]
+    starts = edges[span] + within * (np.diff(edges) / spans)[span]
+    return np.concatenate((starts, edges[-1:]))
+
+
+def stage_times(
+    grid_s: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Where each step evaluates its inputs: start, middle, and the float before its end [s].
+
+    An input is never read at a step's end, which may be the next switch: a held input so
+    keeps the step's own value in all four stages.
+    """
+    starts, ends = grid_s[:-1], grid_s[1:]
+    before_end = np.nextafter(ends, -np.inf)
+    return starts, np.minimum(starts + 0.5 * (ends - starts), before_end), before_end
+
+
+def _extremes(high: Any, low: Any, y: Any) -> Any:
+    """Element-wise running peak and minimum of two 12-tuples of outputs (unrolled for numba)."""
+    return (
+        max(high[0], y[0]),
+        max(high[1], y[1]),
+        max(high[2], y[2]),
+        max(high[3], y[3]),
+        max(high[4], y[4]),
+        max(high[5], y[5]),
+        max(high[6], y[6]),
+        max(high[7], y[7]),
+        max(high[8], y[8]),
+        max(high[9], y[9]),
+        max(high[10], y[10]),
+        max(high[11], y[11]),
+    ), (
+        min(low[0], y[0]),
+        min(low[1], y[1]),
+        min(low[2], y[2]),
+        min(low[3], y[3]),
+        min(low[4], y[4]),
+        min(low[5], y[5]),
+        min(low[6], y[6]),
+        min(low[7], y[7]),
+        min(low[8], y[8]),
+        min(low[9], y[9]),
+        min(low[10], y[10]),
+        min(low[11], y[11]),
+    )
+
+
+def path_loop(
+    p: Any,
+    z0: Any,
+    base: Any,
+    grid: Any,
+    commands: Any,
+    wind: Any,
+    windy: bool,
+    ground_m: float,
+    min_airspeed_mps: float,
+    states: Any,
+    stages: Any,
+) -> Any:
+    """Fly one aircraft over the grid, keeping every step (compiled by numba).
+
+    Parameters
+    ----------
+    p
+        Parameters, shape ``(15,)`` (:func:`gffsim.dynamics.kernel.kernel_parameters` row).
+    z0
+        Start state, shape ``(6,)``.
+    base
+        Base elevator [rad] and thrust [N], shape ``(2,)``, to which ``commands`` add.
+    grid
+        Step ends [s], shape ``(n + 1,)``.
+    commands, wind
+        Inputs on the grid (module documentation), ``commands`` of shape ``(n, 3, 2)`` and
+        ``wind`` of shape ``(2 n + 1, 2)`` or ``(0, 2)``.
+    windy
+        True when ``wind`` is given.
+    ground_m, min_airspeed_mps
+        Stop limits: ground altitude [m] and airspeed floor [m/s].
+    states, stages
+        Filled in: states ``(n + 1, 6)`` at the step ends, stage derivatives ``(n, 4, 6)``.
+
+    Returns
+    -------
+    tuple
+        ``(steps, fired)``: the number of steps flown, and a bit mask of the limits whose
+        margin was not positive at the last step's end (bit j for STOP_REASONS[j + 1]), or -1
+        if the state stopped being finite.
+    """
+    n = grid.shape[0] - 1
+    z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5])
+    for j in range(6):
+        states[0, j] = z0[j]
+    mass = p[P_MASS]
+    gust_u = (0.0, 0.0, 0.0)
+    gust_w = (0.0, 0.0, 0.0)
+    for k in range(n):
+        step = grid[k + 1] - grid[k]
+        elevator = (
+            base[0] + commands[k, 0, 0],
+            base[0] + commands[k, 1, 0],
+            base[0] + commands[k, 2, 0],
+        )
+        thrust = (
+            base[1] + commands[k, 0, 1],
+            base[1] + commands[k, 1, 1],
+            base[1] + commands[k, 2, 1],
+        )
+        if windy:
+            gust_u = (wind[2 * k, 0], wind[2 * k + 1, 0], wind[2 * k + 2, 0])
+            gust_w = (wind[2 * k, 1], wind[2 * k + 1, 1], wind[2 * k + 2, 1])
+        z, k1, k2, k3, k4 = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, p)
+        total = 0.0
+        for j in range(6):
+            states[k + 1, j] = z[j]
+            stages[k, 0, j] = k1[j]
+            stages[k, 1, j] = k2[j]
+            stages[k, 2, j] = k3[j]
+            stages[k, 3, j] = k4[j]
+            total += z[j]
+        if not math.isfinite(total):
+            return k + 1, -1
+        margins = limit_margins(
+            z, flow(z, gust_u[2], gust_w[2], windy), ground_m, min_airspeed_mps, p
+        )
+        fired = 0
+        for j in range(4):
+            if margins[j] <= 0.0:
+                fired |= 1 << j
+        if fired:
+            return k + 1, fired
+    return n, 0
+
+
+def batch_loop(
+    params: Any,
+    z0: Any,
+    base: Any,
+    grid: Any,
+    commands: Any,
+    wind: Any,
+    windy: bool,
+    ground_m: float,
+    min_airspeed_mps: float,
+    slot: Any,
+    every: int,
+    reductions: Any,
+    final: Any,
+    stop_code: Any,
+    stop_time: Any,
+    histories: Any,
+) -> None:
+    """Fly N aircraft over one grid, in parallel over aircraft (compiled by numba).
+
+    Parameters
+    ----------
+    params
+        Parameters, shape ``(N, 15)``.
+    z0
+        Start states, shape ``(N, 6)``.
+    base
+        Base elevator [rad] and thrust [N] of each aircraft, shape ``(N, 2)``.
+    grid, commands, wind, windy, ground_m, min_airspeed_mps
+        As for :func:`path_loop`, with a leading axis of 1 or N on ``commands`` and ``wind``.
+    slot
+        Row of ``histories`` that each aircraft fills, or -1, shape ``(N,)``.
+    every
+        Keep every ``every``-th grid point in the histories.
+    reductions
+        Filled in, shape ``(N, 2 * 12)``: the peak of each output of
+        :data:`~gffsim.dynamics.kernel.OUTPUT_NAMES`, then its minimum, up to the stop.
+    final, stop_code, stop_time
+        Filled in: last state ``(N, 6)``, stop code ``(N,)`` (0 completed, j for
+        STOP_REASONS[j], :data:`DIVERGED`), stop time [s] ``(N,)``.
+    histories
+        Filled in where ``slot`` points, shape ``(K, n // every + 1, 12)`` (left as given after
+        a stop).
+    """
+    count = z0.shape[0]
+    n = grid.shape[0] - 1
+    command_sets = commands.shape[0]
+    wind_sets = max(wind.shape[0], 1)
+    for i in prange(count):
+        p = params[i]
+        c = i % command_sets  # 0 when all aircraft share one set
+        w = i % wind_sets
+        mass = p[P_MASS]
+        z = (z0[i, 0], z0[i, 1], z0[i, 2], z0[i, 3], z0[i, 4], z0[i, 5])
+        gust_u = (0.0, 0.0, 0.0)
+        gust_w = (0.0, 0.0, 0.0)
+        if windy:
+            gust_u = (wind[w, 0, 0], 0.0, 0.0)
+            gust_w = (wind[w, 0, 1], 0.0, 0.0)
+        air = flow(z, gust_u[0], gust_w[0], windy)
+        elevator_base, thrust_base = base[i, 0], base[i, 1]
+        y = observe(
+            z,
+            air,
+            elevator_base + commands[c, 0, 0, 0],
+            thrust_base + commands[c, 0, 0, 1],
+            mass,
+            p,
+        )
+        high = y
+        low = y
+        row = slot[i]
+        if row >= 0:
+            for j in range(_OUTPUTS):
+                histories[row, 0, j] = y[j]
+        before = limit_margins(z, air, ground_m, min_airspeed_mps, p)
+        code = 0
+        t_stop = grid[n]
+        for k in range(n):
+            step = grid[k + 1] - grid[k]
+            elevator = (
+                elevator_base + commands[c, k, 0, 0],
+                elevator_base + commands[c, k, 1, 0],
+                elevator_base + commands[c, k, 2, 0],
+            )
+            thrust = (
+                thrust_base + commands[c, k, 0, 1],
+                thrust_base + commands[c, k, 1, 1],
+                thrust_base + commands[c, k, 2, 1],
+            )
+            if windy:
+                gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
+                gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
+            z_new, _, _, _, _ = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, p)
+            total = 0.0
+            for j in range(6):
+                total += z_new[j]
+            if not math.isfinite(total):
+                code = DIVERGED
+                t_stop = grid[k]
+                break
+            z = z_new
+            air = flow(z, gust_u[2], gust_w[2], windy)
+            y = observe(z, air, elevator[2], thrust[2], mass, p)
+            high, low = _extremes(high, low, y)
+            if row >= 0 and (k + 1) % every == 0:
+                for j in range(_OUTPUTS):
+                    histories[row, (k + 1) // every, j] = y[j]
+            margins = limit_margins(z, air, ground_m, min_airspeed_mps, p)
+            for j in range(4):
+                if margins[j] <= 0.0:
+                    # where the margin, linear over the step, crosses zero
+                    t_cross = grid[k] + step * before[j] / (before[j] - margins[j])
+                    if code == 0 or t_cross < t_stop:
+                        code = j + 1
+                        t_stop = t_cross
+            if code != 0:
+                break
+            before = margins
+        for j in range(_OUTPUTS):
+            reductions[i, j] = high[j]
+            reductions[i, _OUTPUTS + j] = low[j]
+        for j in range(6):
+            final[i, j] = z[j]
+        stop_code[i] = code
+        stop_time[i] = t_stop
+
+
+def batch_loop_numpy(
+    params: Any,
+    z0: Any,
+    base: Any,
+    grid: Any,
+    commands: Any,
+    wind: Any,
+    windy: bool,
+    ground_m: float,
+    min_airspeed_mps: float,
+    slot: Any,
+    every: int,
+    reductions: Any,
+    final: Any,
+    stop_code: Any,
+    stop_time: Any,
+    histories: Any,
+) -> None:
+    """The NumPy path of :func:`batch_loop`: the same arguments, the same numbers.
+
+    The loop runs over steps with arrays over aircraft; an aircraft that has stopped keeps its
+    state, reductions and stop.
+    """
+    count = z0.shape[0]
+    n = grid.shape[0] - 1
+    p = params.T  # p[k] is the array of parameter k over the aircraft
+    mass = p[P_MASS]
+
+    def pick(array: NDArray[np.float64], *index: Any) -> Any:
+        return array[(0, *index)] if array.shape[0] == 1 else array[(slice(None), *index)]
+
+    z = tuple(z0[:, j].copy() for j in range(6))
+    zero = np.zeros(count)
+    gust_u0 = pick(wind, 0, 0) if windy else zero
+    gust_w0 = pick(wind, 0, 1) if windy else zero
+    air = flow(z, gust_u0, gust_w0, windy)
+    elevator_base, thrust_base = base[:, 0], base[:, 1]
+    y = np.stack(
+        np.broadcast_arrays(
+            *observe(
+                z,
+                air,
+                elevator_base + pick(commands, 0, 0, 0),
+                thrust_base + pick(commands, 0, 0, 1),
+                mass,
+                p,
+            )
+        )
+    )
+    highest, lowest = y.copy(), y.copy()  # (12, N)
+    rows = np.flatnonzero(slot >= 0)
+    if rows.size:
+        histories[slot[rows], 0, :] = y[:, rows].T
+    before = np.stack(np.broadcast_arrays(*limit_margins(z, air, ground_m, min_airspeed_mps, p)))
+    code = np.zeros(count, dtype=np.int64)
+    t_stop = np.full(count, grid[n])
+    active = np.ones(count, dtype=bool)
+    with np.errstate(all="ignore"):
+        for k in range(n):
+            if not active.any():
+                break
+            step = grid[k + 1] - grid[k]
+            elevator = tuple(elevator_base + pick(commands, k, s, 0) for s in range(3))
+            thrust = tuple(thrust_base + pick(commands, k, s, 1) for s in range(3))
+            if windy:
+                gust_u = tuple(pick(wind, 2 * k + s, 0) for s in range(3))
+                gust_w = tuple(pick(wind, 2 * k + s, 1) for s in range(3))
+            else:
+                gust_u = gust_w = (0.0, 0.0, 0.0)
+            z_new = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, p)[0]
+            finite = np.isfinite(sum(z_new))
+            diverged = active & ~finite
+            code[diverged], t_stop[diverged] = DIVERGED, grid[k]
+            active &= finite
+            z = tuple(np.where(active, new, old) for new, old in zip(z_new, z, strict=True))
+            air = flow(z, gust_u[2], gust_w[2], windy)
+            y = np.stack(np.broadcast_arrays(*observe(z, air, elevator[2], thrust[2], mass, p)))
+            highest = np.where(active & (y > highest), y, highest)
+            lowest = np.where(active & (y < lowest), y, lowest)
+            if rows.size and (k + 1) % every == 0:
+                keep = rows[active[rows]]
+                histories[slot[keep], (k + 1) // every, :] = y[:, keep].T
+            margins = np.stack(
+                np.broadcast_arrays(*limit_margins(z, air, ground_m, min_airspeed_mps, p))
+            )
+            crossed = active & (margins <= 0.0)  # (4, N)
+            t_cross = np.where(crossed, grid[k] + step * before / (before - margins), np.inf)
+            first = np.argmin(t_cross, axis=0)
+            stopping = crossed.any(axis=0)
+            code[stopping] = first[stopping] + 1
+            t_stop[stopping] = t_cross[first[stopping], np.flatnonzero(stopping)]
+            active &= ~stopping
+            before = margins
+    reductions[:, :_OUTPUTS] = highest.T
+    reductions[:, _OUTPUTS:] = lowest.T
+    final[:] = np.column_stack(z)
+    stop_code[:] = code
+    stop_time[:] = t_stop
