@@ -1,0 +1,181 @@
+"""The batched engine against independent sources: the adaptive integrator, single runs, the
+numpy path, and the observation model's own identities."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import gffsim.batch as batch_module
+from gffsim import _numba
+from gffsim.aircraft.files import load_aircraft
+from gffsim.batch import OUTPUT_NAMES, simulate_batch
+from gffsim.errors import InputError
+from gffsim.inputs import Sampled, doublet, step
+from gffsim.parameters import ParameterSet
+from gffsim.simulate import simulate
+from gffsim.trim import trim
+
+needs_numba = pytest.mark.skipif(not _numba.available(), reason="numba is not installed")
+DOUBLET = doublet(math.radians(1.0), 1.0, 0.5)
+
+
+@pytest.fixture(scope="module")
+def gff():
+    return load_aircraft()
+
+
+@pytest.fixture(scope="module")
+def dispersed(gff):
+    """Six GFFs with Cm_alpha, Cm_q, mass and I_yy dispersed, each trimmed at 40 m/s, 100 m."""
+    ps = ParameterSet(["Cm_alpha_per_rad", "Cm_q_per_rad", "mass_kg", "inertia_yy_kgm2"])
+    rng = np.random.default_rng(7)
+    base = ps.vector(gff)
+    theta = base * (1 + 0.15 * rng.standard_normal((6, 4)))
+    theta[:, 0] = base[0] * rng.uniform(0.5, 3.0, 6)  # Cm_alpha from weak to stiff
+    aircraft = [ps.aircraft(gff, row) for row in theta]
+    trims = [trim(a, 40.0, 100.0) for a in aircraft]
+    return aircraft, trims
+
+
+def test_batch_alpha_matches_adaptive_reference_for_every_dispersed_aircraft(dispersed):
+    # evidence of the engine: RK4 at 10 ms within 1e-6 rad of DOP853 at rtol 1e-12
+    aircraft, trims = dispersed
+    result = simulate_batch(aircraft, trims, 20.0, elevator=DOUBLET, step_s=0.01, histories=6)
+    assert result.completed.all()
+    np.testing.assert_allclose(result.history_time_s, np.arange(2001) * 0.01, atol=1e-12)
+    for i, (a, t) in enumerate(zip(aircraft, trims, strict=True)):
+        reference = simulate(a, t, 20.0, elevator=DOUBLET, rtol=1e-12, atol=1e-14)
+        error = np.abs(result.history("alpha_rad")[i] - reference.alpha_rad).max()
+        assert error < 1e-6, (i, error)
+        # and the doublet really moved alpha (so the comparison is not of two flat lines)
+        assert np.ptp(reference.alpha_rad) > 1e-3
+
+
+def test_aircraft_in_a_batch_equals_the_aircraft_alone(dispersed, monkeypatch):
+    aircraft, trims = dispersed
+    monkeypatch.setattr(batch_module, "_CHUNK", 4)  # rows 4 and 5 fly in a second chunk
+    together = simulate_batch(aircraft, trims, 8.0, elevator=DOUBLET, histories=[1, 5])
+    for i in range(6):
+        alone = simulate_batch(aircraft[i], trims[i], 8.0, elevator=DOUBLET, histories=1)
+        for name, values in together.reductions.items():
+            assert abs(values[i] - alone.reductions[name][0]) <= 1e-12 * max(1, abs(values[i]))
+        np.testing.assert_allclose(together.final_states[i], alone.final_states[0], rtol=1e-12)
+        if i in (1, 5):
+            row = list(together.history_index).index(i)
+            np.testing.assert_allclose(together.histories[row], alone.histories[0], rtol=1e-12)
+
+
+@needs_numba
+def test_numba_and_numpy_paths_agree(dispersed):
+    aircraft, trims = dispersed
+    runs = [
+        simulate_batch(aircraft, trims, 6.0, elevator=DOUBLET, histories=3, backend=backend)
+        for backend in ("numba", "numpy")
+    ]
+    for name in runs[0].reductions:
+        np.testing.assert_allclose(
+            runs[0].reductions[name], runs[1].reductions[name], rtol=1e-12, atol=1e-12
+        )
+    np.testing.assert_allclose(runs[0].histories, runs[1].histories, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(runs[0].stop_code, runs[1].stop_code)
+
+
+def test_reductions_are_the_extremes_of_the_history(gff):
+    t = trim(gff, 40.0, 100.0)
+    result = simulate_batch(gff, t, 10.0, elevator=DOUBLET, histories=1)
+    for j, name in enumerate(OUTPUT_NAMES):
+        assert result.reductions[f"{name}_max"][0] == np.max(result.histories[0, :, j])
+        assert result.reductions[f"{name}_min"][0] == np.min(result.histories[0, :, j])
+
+
+def test_observations_in_steady_level_flight_by_hand(gff):
+    # unaccelerated flight: the accelerometers read minus gravity in body axes
+    # (a_x = g sin theta, a_z = -g cos theta), nothing pitches, gamma is 0
+    t = trim(gff, 40.0, 100.0)
+    result = simulate_batch(gff, t, 2.0, histories=1)
+    y = {name: result.history(name)[0] for name in OUTPUT_NAMES}
+    g = 9.80665
+    np.testing.assert_allclose(y["ax_mps2"], g * math.sin(t.theta_rad), atol=1e-8)
+    np.testing.assert_allclose(y["az_mps2"], -g * math.cos(t.theta_rad), atol=1e-8)
+    np.testing.assert_allclose(y["nz_g"], math.cos(t.theta_rad), atol=1e-9)
+    np.testing.assert_allclose(y["pitch_accel_radps2"], 0.0, atol=1e-9)
+    np.testing.assert_allclose(y["gamma_rad"], 0.0, atol=1e-9)
+    np.testing.assert_allclose(y["air_alpha_rad"], y["alpha_rad"], atol=1e-15)
+
+
+def test_pitch_acceleration_is_the_derivative_of_the_pitch_rate(gff):
+    # a second method: central differences of the q history
+    t = trim(gff, 40.0, 100.0)
+    result = simulate_batch(gff, t, 6.0, elevator=DOUBLET, step_s=0.001, histories=1)
+    q, qdot = result.history("pitch_rate_radps")[0], result.history("pitch_accel_radps2")[0]
+    time_s = result.history_time_s
+    smooth = (time_s > 2.1) & (time_s < 5.9)  # away from the elevator switches
+    numeric = np.gradient(q, time_s)
+    np.testing.assert_allclose(numeric[smooth], qdot[smooth], atol=2e-5)
+
+
+def test_stop_time_matches_simulate(gff):
+    t = trim(gff, 40.0, 100.0)
+    elevator = step(math.radians(-4.0), 1.0)  # nose up, alpha leaves the model's range
+    single = simulate(gff, t, 30.0, elevator=elevator)
+    assert single.stopped_early and "alpha above" in single.stop_reason
+    result = simulate_batch(gff, t, 30.0, elevator=elevator, step_s=0.005)
+    assert result.stop_reason[0].startswith("alpha above")
+    assert abs(result.stop_time_s[0] - single.stop_time_s) < 1e-3
+    assert result.reductions["alpha_rad_max"][0] >= gff.alpha_max_rad - 1e-9
+
+
+def test_ground_contact_stops_a_descent(gff):
+    t = trim(gff, 40.0, 20.0, gamma_rad=math.radians(-2.0))
+    single = simulate(gff, t, 30.0)
+    result = simulate_batch(gff, t, 30.0)
+    assert result.stop_reason[0] == "ground contact"
+    assert abs(result.stop_time_s[0] - single.stop_time_s) < 1e-6
+    # by hand, about: a straight path at -2 deg and 40 m/s from 20 m (the denser air near the
+    # ground bends it slightly: 0.5 %)
+    assert abs(result.stop_time_s[0] / (20.0 / (40.0 * math.sin(math.radians(2.0)))) - 1) < 0.01
+
+
+def test_sampled_input_and_shared_grid(gff):
+    t = trim(gff, 40.0, 100.0)
+    times = np.arange(0.0, 5.0, 0.01)
+    sampled = Sampled(times, DOUBLET(times))
+    a = simulate_batch(gff, t, 5.0, elevator=sampled, histories=1)
+    b = simulate_batch(gff, t, 5.0, elevator=DOUBLET, histories=1)
+    np.testing.assert_allclose(a.histories, b.histories, rtol=0, atol=1e-13)
+
+
+def test_history_decimation(gff):
+    t = trim(gff, 40.0, 100.0)
+    full = simulate_batch(gff, t, 4.0, elevator=DOUBLET, histories=1)
+    every = simulate_batch(gff, t, 4.0, elevator=DOUBLET, histories=1, history_every=10)
+    np.testing.assert_array_equal(every.history_time_s, full.history_time_s[::10])
+    np.testing.assert_array_equal(every.histories[0], full.histories[0, ::10])
+
+
+@pytest.mark.parametrize(
+    ("keywords", "words"),
+    [
+        ({"step_s": 0.5}, "step_s"),
+        ({"step_s": float("nan")}, "step_s"),
+        ({"histories": 9}, "histories"),
+        ({"history_every": 0}, "history_every"),
+        ({"backend": "cuda"}, "backend"),
+        ({"turbulence": "moderate"}, "seed"),
+    ],
+)
+def test_bad_arguments_are_named(gff, keywords, words):
+    t = trim(gff, 40.0, 100.0)
+    with pytest.raises(InputError, match=words):
+        simulate_batch(gff, [t, t], 2.0, **keywords)
+
+
+def test_importing_the_engine_does_not_import_numba():
+    code = "import sys, gffsim.batch; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
