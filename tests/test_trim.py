@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
+import re
 
 import numpy as np
 import pytest
@@ -209,3 +211,219 @@ def test_an_overflowing_model_is_a_trim_error_not_a_nan_in_the_root_finder(gff14
         trim(heavy, 40.0, 100.0)
     # not a TrimError, which would read as "this speed is outside the envelope"
     assert not isinstance(caught.value, TrimError) and "plausible ranges" in str(caught.value)
+
+
+# --- trim_batch: N trims at once, each equal to the scalar trim ---------------------------------
+
+
+def dispersed_batch(gff14, count=200, seed=7):
+    """A dispersed batch and its conditions, chosen so that every trim failure occurs.
+
+    Without the engine model the thrust limit is the aircraft's own, so it can vary too.
+    """
+    from gffsim.parameters import ParameterSet
+
+    base = gff14.replace(engine=None)
+    names = ["CD0", "CL0", "Cm0", "Cm_alpha_per_rad", "mass_kg", "thrust_max_N"]
+    ps = ParameterSet(names)
+    rng = np.random.default_rng(seed)
+    theta = ps.vector(base) * (1 + rng.normal(0, 0.1, (count, len(names))))
+    theta[:, 1] = rng.uniform(-0.1, 0.7, count)  # C_L0: high camber needs alpha below range
+    theta[:, 2] = rng.normal(0.04, 0.09, count)  # C_m0: elevator beyond both limits
+    airspeed = rng.uniform(12.0, 140.0, count)
+    airspeed[:4] = 380.0  # Mach above 1 at altitude
+    altitude = rng.uniform(0.0, 5000.0, count)
+    gamma = np.radians(rng.uniform(-12.0, 12.0, count))  # steep descents need less than idle
+    rows = [ps.aircraft(base, t) for t in theta]
+    return ps.batch(base, theta), rows, airspeed, altitude, gamma
+
+
+def scalar_outcome(aircraft, airspeed, altitude, gamma, **kwargs):
+    try:
+        return trim(aircraft, airspeed, altitude, gamma, **kwargs)
+    except TrimError as error:
+        return error
+
+
+def test_trim_batch_equals_the_scalar_trim_of_every_aircraft(gff14):
+    from gffsim.trim import trim_batch
+
+    batch, rows, airspeed, altitude, gamma = dispersed_batch(gff14)
+    result = trim_batch(batch, airspeed, altitude, gamma)
+    reasons = set()
+    for i, aircraft in enumerate(rows):
+        single = scalar_outcome(aircraft, airspeed[i], altitude[i], gamma[i])
+        if isinstance(single, TrimError):
+            reasons.add(single.reason)
+            assert not result.ok[i] and result.reason[i] == single.reason, i
+            assert result.message[i] == str(single), i
+            np.testing.assert_allclose(
+                [result.value[i], result.limit[i]],
+                [single.value, single.limit],
+                rtol=1e-12,
+                atol=1e-12,
+                equal_nan=True,
+            )
+            assert np.isnan(result.alpha_rad[i]) and np.isnan(result.states[i]).all()
+            with pytest.raises(TrimError, match=re.escape(str(single))):
+                result.result(i)
+            continue
+        assert result.ok[i] and result.reason[i] == "" and result.message[i] == "", i
+        assert abs(result.alpha_rad[i] - single.alpha_rad) < 1e-10
+        assert abs(result.elevator_rad[i] - single.elevator_rad) < 1e-10
+        assert abs(result.thrust_N[i] - single.thrust_N) < 1e-8
+        # and the hand-written balances hold for the batch's own numbers
+        row = result.result(i)
+        assert row.aircraft == aircraft
+        assert max(abs(b) for b in balances(aircraft, row)) < 1e-9
+    # the batch met every failure of a trim within its limits (the test of the test)
+    assert reasons == {
+        "alpha_above_range",
+        "alpha_below_range",
+        "thrust_above_max",
+        "thrust_below_idle",
+        "elevator_above_max",
+        "elevator_below_min",
+        "mach_above_model",
+    }
+    assert 40 <= int(np.sum(result.ok)) <= 160
+
+
+def test_trim_batch_residuals_are_those_of_the_equations_of_motion(gff14):
+    from gffsim.trim import trim_batch
+
+    batch, _, airspeed, altitude, gamma = dispersed_batch(gff14, count=60, seed=3)
+    result = trim_batch(batch, airspeed, altitude, gamma)
+    ok = result.ok
+    xdot = longitudinal_derivatives(0.0, result.states, result.inputs, batch)
+    assert np.all(np.abs(xdot[ok][:, :4]) < TRIM_TOLERANCE)
+    np.testing.assert_array_equal(xdot[ok][:, [0, 1, 3]], result.residuals[ok])
+    assert np.all(result.largest_residual[ok] < TRIM_TOLERANCE)
+    np.testing.assert_allclose(result.theta_rad[ok], result.alpha_rad[ok] + gamma[ok], atol=0)
+    # gamma = theta - alpha of the trimmed state is the condition asked for
+    np.testing.assert_allclose(
+        result.states[ok][:, 2] - result.states[ok][:, 1], gamma[ok], atol=1e-15
+    )
+
+
+def test_one_aircraft_at_many_speeds_and_a_list_of_aircraft(gff14):
+    from gffsim.aircraft import stack_aircraft
+    from gffsim.trim import trim_batch
+
+    speeds = np.array([18.0, 25.0, 40.0, 80.0, 125.0])
+    over_speed = trim_batch(gff14, speeds, 100.0)
+    assert list(over_speed.reason) == ["alpha_above_range", "", "", "", "thrust_above_max"]
+    level = trim(gff14, 40.0, 100.0)
+    assert over_speed.result(2).aircraft is gff14
+    assert abs(over_speed.alpha_rad[2] - level.alpha_rad) < 1e-12
+    assert over_speed.result(2).throttle == pytest.approx(level.throttle, abs=1e-12)
+    heavier = [gff14.replace(mass_kg=m) for m in (18.0, 20.0, 22.0)]
+    from_list = trim_batch(heavier, 40.0, 100.0)
+    stacked = trim_batch(stack_aircraft(heavier), 40.0, 100.0)
+    np.testing.assert_array_equal(from_list.alpha_rad, stacked.alpha_rad)
+    assert from_list.result(1).aircraft is heavier[1]
+    assert stacked.result(1).aircraft == heavier[1]  # unstacked: float fields again
+    assert isinstance(stacked.result(1).aircraft.aero.cd0, float)
+    assert abs(from_list.alpha_rad[1] - level.alpha_rad) < 1e-12
+    # heavier needs more lift: alpha rises with mass (lift balance, by hand: dCL = dW / qS)
+    assert np.all(np.diff(from_list.alpha_rad) > 0)
+    summary = from_list.summary()
+    assert set(summary) >= {"alpha_rad", "thrust_N", "ok", "reason"} and summary["ok"].all()
+    assert repr(over_speed) == (
+        "BatchTrim of 5 trims: 3 ok; failed: 1 alpha_above_range, 1 thrust_above_max"
+    )
+
+
+def test_trim_batch_without_limits_matches_trim_without_limits(gff14):
+    from gffsim.trim import trim_batch
+
+    speeds = np.array([17.0, 30.0, 125.0])  # beyond alpha_max, inside, beyond maximum thrust
+    result = trim_batch(gff14, speeds, 100.0, enforce_limits=False)
+    assert result.ok.all()
+    for i, v in enumerate(speeds):
+        single = trim(gff14, v, 100.0, enforce_limits=False)
+        assert abs(result.alpha_rad[i] - single.alpha_rad) < 1e-10
+        assert abs(result.thrust_N[i] - single.thrust_N) < 1e-8
+    assert result.alpha_rad[0] > gff14.alpha_max_rad and result.thrust_N[2] > gff14.thrust_max_N
+
+
+def test_trim_batch_reports_an_overflowing_model_per_aircraft(gff14):
+    from gffsim.trim import trim_batch
+
+    heavy = dataclasses.replace(gff14, mass_kg=1e308)
+    result = trim_batch([gff14, heavy], 40.0, 100.0)
+    assert result.ok.tolist() == [True, False] and result.reason[1] == "not_finite"
+    with pytest.raises(NoSolutionError) as caught:
+        trim(heavy, 40.0, 100.0)
+    assert result.message[1] == str(caught.value)
+
+
+def test_trim_batch_not_converged_when_the_tolerance_cannot_be_met(gff14, monkeypatch):
+    module = importlib.import_module("gffsim.trim")  # gffsim.trim as an attribute is trim()
+    monkeypatch.setattr(module, "TRIM_TOLERANCE", -1.0)  # no residual, not even 0, meets it
+    result = module.trim_batch(gff14, [30.0, 40.0], 100.0)
+    assert list(result.reason) == ["not_converged", "not_converged"]
+    with pytest.raises(TrimError) as caught:
+        trim(gff14, 40.0, 100.0)
+    assert caught.value.reason == "not_converged"
+    assert str(caught.value).startswith(result.message[1] + " (")
+    assert result.value[1] == pytest.approx(np.max(np.abs(result.residuals[1])), rel=0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"airspeed_mps": [40.0, -1.0], "altitude_m": 100.0}, r"airspeed_mps\[1\] = -1 must"),
+        ({"airspeed_mps": [40.0, np.nan], "altitude_m": 100.0}, r"airspeed_mps\[1\] = nan"),
+        ({"airspeed_mps": 40.0, "altitude_m": [0.0, 2e4 + 1]}, r"altitude_m\[1\] = 20001 m"),
+        ({"airspeed_mps": 40.0, "altitude_m": -5.0}, r"altitude_m = -5 m is outside"),
+        ({"airspeed_mps": 40.0, "altitude_m": 0.0, "gamma_rad": [0, 2]}, r"gamma_rad\[1\] = 2"),
+        ({"airspeed_mps": [40.0, 50.0], "altitude_m": [1.0, 2.0, 3.0]}, "lengths"),
+        ({"airspeed_mps": [[40.0]], "altitude_m": 0.0}, r"airspeed_mps has shape \(1, 1\)"),
+        ({"airspeed_mps": "fast", "altitude_m": 0.0}, "airspeed_mps must be a number"),
+    ],
+)
+def test_trim_batch_bad_arguments_are_input_errors(gff14, kwargs, message):
+    from gffsim.trim import trim_batch
+
+    with pytest.raises(InputError, match=message):
+        trim_batch(gff14, **kwargs)
+
+
+def test_trim_batch_is_bounded_and_refuses_what_is_not_a_batch(gff14):
+    from gffsim.aircraft import stack_aircraft
+    from gffsim.parameters import MAX_BATCH
+    from gffsim.trim import MAX_TRIM_BATCH, trim_batch
+
+    assert MAX_TRIM_BATCH == MAX_BATCH  # one bound for every batch
+    with pytest.raises(InputError, match="1 to 100,000"):
+        trim_batch(gff14, np.full(MAX_TRIM_BATCH + 1, 40.0), 100.0)
+    with pytest.raises(InputError, match="shape"):
+        trim_batch(stack_aircraft([gff14, gff14]), [40.0, 41.0, 42.0], 100.0)
+    with pytest.raises(InputError, match="list of aircraft"):
+        trim_batch([], 40.0, 100.0)
+    with pytest.raises(InputError, match="single aircraft"):
+        trim_batch([stack_aircraft([gff14, gff14])], 40.0, 100.0)
+
+
+def test_trim_batch_speed_against_a_loop_of_trim(gff14):
+    """Prints the time of 10^4 trims at once against a loop of trim (no timed assert)."""
+    import time
+
+    from gffsim.trim import trim_batch
+
+    count, looped = 10_000, 200
+    rng = np.random.default_rng(11)
+    speeds = rng.uniform(25.0, 90.0, count)
+    start = time.perf_counter()
+    result = trim_batch(gff14, speeds, 100.0)
+    batch_s = time.perf_counter() - start
+    start = time.perf_counter()
+    for v in speeds[:looped]:
+        trim(gff14, v, 100.0)
+    loop_s = (time.perf_counter() - start) * count / looped
+    assert result.ok.all()
+    print(
+        f"\n{count} trims: trim_batch {batch_s * 1e3:.0f} ms, a loop of trim about "
+        f"{loop_s:.1f} s ({loop_s / batch_s:.0f}x)"
+    )

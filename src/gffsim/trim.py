@@ -12,29 +12,41 @@ COB-2021-1010 eqs 9, 10 and 12 (Vdot = alphadot = qdot = 0). The solution is fou
    residuals of the equations of motion themselves are below 1e-10.
 
 A trim that cannot exist raises :class:`~gffsim.errors.TrimError` naming the limit and the value.
+
+:func:`trim_batch` trims N aircraft (or N conditions) at once with the same two steps in array
+form: a bisection of ``g(alpha)`` for all N together, thrust and elevator in closed form, then a
+Newton polish of every 3x3 residual (finite-difference Jacobians, solved as a stack). It raises
+nothing for an aircraft that cannot trim: each gets the reason and message its
+:class:`~gffsim.errors.TrimError` from :func:`trim` would carry.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
-from scipy.optimize import brentq, root
+from numpy.typing import ArrayLike, NDArray
 
 from gffsim.aero import aero_coefficients
-from gffsim.aircraft.model import Aircraft
-from gffsim.atmosphere import GRAVITY_MPS2, isa
+from gffsim.aircraft.model import Aircraft, stack_aircraft
+from gffsim.atmosphere import GRAVITY_MPS2, MAX_ALTITUDE_M, MIN_ALTITUDE_M, isa
 from gffsim.dynamics.longitudinal import Input, State, longitudinal_derivatives
 from gffsim.errors import InputError, NoSolutionError, TrimError
 from gffsim.markdown import markdown_table
 
-__all__ = ["TRIM_TOLERANCE", "TrimResult", "trim"]
+__all__ = ["MAX_TRIM_BATCH", "TRIM_TOLERANCE", "BatchTrim", "TrimResult", "trim", "trim_batch"]
 
 MAX_MACH = 1.0  # the derivative model has no compressibility: no trim at or above Mach 1
 TRIM_TOLERANCE = 1e-10  # largest accepted |Vdot| [m/s^2], |alphadot| [rad/s], |qdot| [rad/s^2]
 _ALPHA_SEARCH_RAD = (-np.pi / 3, np.pi / 3)  # where an out-of-range trim alpha is still located
 _BALANCED = (State.AIRSPEED, State.ALPHA, State.PITCH_RATE)
+_Values = NDArray[np.float64] | float  # one aircraft's float or a batch's array
+MAX_TRIM_BATCH = 100_000
+"""Most trims in one :func:`trim_batch` call [-], the batch bound of gffsim.parameters.MAX_BATCH
+(about 2 ms of arithmetic per thousand trims here; the memory is a few kB per trim)."""
 
 
 @dataclass(frozen=True)
@@ -100,7 +112,7 @@ class TrimResult:
         is the same as solving them for the throttle.
         """
         engine = self.aircraft.engine
-        return None if engine is None else engine.throttle_for_thrust(self.thrust_N)
+        return None if engine is None else self.aircraft.throttle_for_thrust(self.thrust_N)
 
     @property
     def largest_residual(self) -> float:
@@ -181,62 +193,29 @@ def _state(alpha: float, gamma: float, airspeed: float, altitude: float) -> NDAr
     return x
 
 
-def _first_guess(
-    aircraft: Aircraft,
-    airspeed: float,
-    gamma: float,
-    density: float,
-    alpha_bracket_rad: tuple[float, float],
-) -> tuple[float, float, float]:
-    """Alpha [rad], elevator [rad], thrust [N] from the bracketed reduction (module docstring)."""
-    qs = 0.5 * density * airspeed**2 * aircraft.wing_area_m2  # eq 15 times S
+def _lift_balance(
+    alpha: _Values, aircraft: Aircraft, airspeed: _Values, gamma: _Values, qs: _Values
+) -> NDArray[np.float64]:
+    """g(alpha) of the module docstring [N]: eq 9 solved for thrust, put into eq 10.
+
+    ``(qS C_D + m g sin(gamma)) tan(alpha) + qS C_L - m g cos(gamma)``; zero at the trim alpha.
+    Every argument broadcasts (one aircraft or a batch).
+    """
     weight = aircraft.mass_kg * GRAVITY_MPS2
+    c = aero_coefficients(alpha, 0.0, airspeed, 0.0, aircraft)
+    return np.asarray(
+        (qs * c.drag + weight * np.sin(gamma)) * np.tan(alpha)
+        + qs * c.lift
+        - weight * np.cos(gamma)
+    )
 
-    def lift_balance(alpha: float) -> float:
-        c = aero_coefficients(alpha, 0.0, airspeed, 0.0, aircraft)
-        return float(
-            (qs * c.drag + weight * np.sin(gamma)) * np.tan(alpha)
-            + qs * c.lift
-            - weight * np.cos(gamma)
-        )
 
-    lo, hi = alpha_bracket_rad
-    with np.errstate(all="ignore"):
-        g_lo, g_hi = lift_balance(lo), lift_balance(hi)
-    if not (np.isfinite(g_lo) and np.isfinite(g_hi)):
-        # the root finder must never meet NaN: say which magnitudes overflowed instead
-        # not a TrimError: no speed would trim this aircraft, its numbers are broken
-        raise NoSolutionError(
-            f"{aircraft.name}: no finite trim at {airspeed:g} m/s: the lift and weight balance "
-            f"is not finite at the alpha limits (weight {weight:.3g} N, q S {qs:.3g} N); check "
-            "that the aircraft values are within the plausible ranges of a model file "
-            "(gffsim aircraft show NAME lists them)"
-        )
-    if g_lo * g_hi > 0:
-        # No trim inside the validity range: locate the one outside it, if any, to report it.
-        too_slow = g_hi < 0  # even the highest valid alpha gives too little lift
-        search = (hi, _ALPHA_SEARCH_RAD[1]) if too_slow else (_ALPHA_SEARCH_RAD[0], lo)
-        needed = np.nan
-        if search[0] < search[1] and lift_balance(search[0]) * lift_balance(search[1]) < 0:
-            needed = brentq(lift_balance, *search, xtol=1e-12)
-        needed_text = f"alpha = {np.degrees(needed):.2f} deg" if np.isfinite(needed) else "an alpha"
-        if too_slow:
-            raise TrimError(
-                f"no trim at {airspeed:g} m/s: it needs {needed_text}, above the model's "
-                f"validity limit alpha_max = {np.degrees(hi):.2f} deg (too slow)",
-                reason="alpha_above_range",
-                value=float(needed),
-                limit=hi,
-            )
-        raise TrimError(
-            f"no trim at {airspeed:g} m/s: it needs {needed_text}, below the model's "
-            f"validity limit alpha_min = {np.degrees(lo):.2f} deg (too fast)",
-            reason="alpha_below_range",
-            value=float(needed),
-            limit=lo,
-        )
-    alpha = brentq(lift_balance, lo, hi, xtol=1e-14, rtol=4 * np.finfo(float).eps)
+def _thrust_and_elevator(
+    alpha: _Values, aircraft: Aircraft, airspeed: _Values, gamma: _Values, qs: _Values
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Thrust [N] from eq 9 and elevator [rad] from eq 12 (q = 0, qdot = 0) at a trim alpha."""
     coeff = aero_coefficients(alpha, 0.0, airspeed, 0.0, aircraft)
+    weight = aircraft.mass_kg * GRAVITY_MPS2
     thrust = (qs * coeff.drag + weight * np.sin(gamma)) / np.cos(alpha)  # eq 9
     d = aircraft.aero
     elevator = (
@@ -247,6 +226,160 @@ def _first_guess(
         )
         / d.cm_delta_e_per_rad
     )
+    return np.asarray(thrust), np.asarray(elevator)
+
+
+# --- the words of every trim failure, shared by trim and trim_batch ----------------------------
+
+
+def _mach_error(airspeed: float, mach: float) -> TrimError:
+    return TrimError(
+        f"no trim at {airspeed:g} m/s: Mach {mach:.3g} is beyond the model, whose "
+        f"aerodynamics are incompressible (Mach < {MAX_MACH:g})",
+        reason="mach_above_model",
+        value=mach,
+        limit=MAX_MACH,
+    )
+
+
+def _not_finite_message(name: str, airspeed: float, weight: float, qs: float) -> str:
+    return (
+        f"{name}: no finite trim at {airspeed:g} m/s: the lift and weight balance "
+        f"is not finite at the alpha limits (weight {weight:.3g} N, q S {qs:.3g} N); check "
+        "that the aircraft values are within the plausible ranges of a model file "
+        "(gffsim aircraft show NAME lists them)"
+    )
+
+
+def _range_error(airspeed: float, needed: float, limit: float, *, too_slow: bool) -> TrimError:
+    """The trim lies outside the alpha range: at ``needed`` [rad] (NaN if not located)."""
+    needed_text = f"alpha = {np.degrees(needed):.2f} deg" if np.isfinite(needed) else "an alpha"
+    if too_slow:
+        return TrimError(
+            f"no trim at {airspeed:g} m/s: it needs {needed_text}, above the model's "
+            f"validity limit alpha_max = {np.degrees(limit):.2f} deg (too slow)",
+            reason="alpha_above_range",
+            value=float(needed),
+            limit=limit,
+        )
+    return TrimError(
+        f"no trim at {airspeed:g} m/s: it needs {needed_text}, below the model's "
+        f"validity limit alpha_min = {np.degrees(limit):.2f} deg (too fast)",
+        reason="alpha_below_range",
+        value=float(needed),
+        limit=limit,
+    )
+
+
+def _not_converged_message(airspeed: float, altitude: float, worst: float) -> str:
+    return (
+        f"trim did not converge at {airspeed:g} m/s, {altitude:g} m: largest residual "
+        f"{worst:.3g} exceeds {TRIM_TOLERANCE:g}"
+    )
+
+
+def _limit_checks(
+    aircraft: Aircraft, alpha: _Values, elevator: _Values, thrust: _Values
+) -> tuple[tuple[str, NDArray[np.bool_], _Values, _Values], ...]:
+    """(reason, broken, value, limit) of every limit, in the order they are reported.
+
+    Works on one aircraft (floats) or a batch (arrays that broadcast).
+    """
+    return (
+        (
+            "thrust_above_max",
+            np.greater(thrust, aircraft.thrust_max_N),
+            thrust,
+            aircraft.thrust_max_N,
+        ),
+        (
+            "thrust_below_idle",
+            np.less(thrust, aircraft.thrust_idle_N),
+            thrust,
+            aircraft.thrust_idle_N,
+        ),
+        (
+            "elevator_above_max",
+            np.greater(elevator, aircraft.elevator_max_rad),
+            elevator,
+            aircraft.elevator_max_rad,
+        ),
+        (
+            "elevator_below_min",
+            np.less(elevator, aircraft.elevator_min_rad),
+            elevator,
+            aircraft.elevator_min_rad,
+        ),
+        # the alpha bracket already guarantees these two; kept so no path returns out of range
+        (
+            "alpha_above_range",
+            np.greater(alpha, aircraft.alpha_max_rad),
+            alpha,
+            aircraft.alpha_max_rad,
+        ),
+        (
+            "alpha_below_range",
+            np.less(alpha, aircraft.alpha_min_rad),
+            alpha,
+            aircraft.alpha_min_rad,
+        ),
+    )
+
+
+def _limit_error(reason: str, airspeed: float, value: float, limit: float) -> TrimError:
+    """The error of a trim that needs more than the aircraft has (a reason of _limit_checks)."""
+    needs = {
+        "thrust_above_max": f"thrust = {value:.1f} N, above the maximum {limit:g} N",
+        "thrust_below_idle": f"thrust = {value:.1f} N, below idle {limit:g} N",
+        "elevator_above_max": (
+            f"elevator = {np.degrees(value):+.2f} deg, beyond the limit "
+            f"{np.degrees(limit):+.2f} deg"
+        ),
+        "elevator_below_min": (
+            f"elevator = {np.degrees(value):+.2f} deg, beyond the limit "
+            f"{np.degrees(limit):+.2f} deg"
+        ),
+        "alpha_above_range": f"alpha = {np.degrees(value):.2f} deg, above the validity range",
+        "alpha_below_range": f"alpha = {np.degrees(value):.2f} deg, below the validity range",
+    }[reason]
+    return TrimError(
+        f"no trim at {airspeed:g} m/s: it needs {needs}", reason=reason, value=value, limit=limit
+    )
+
+
+def _first_guess(
+    aircraft: Aircraft,
+    airspeed: float,
+    gamma: float,
+    density: float,
+    alpha_bracket_rad: tuple[float, float],
+) -> tuple[float, float, float]:
+    """Alpha [rad], elevator [rad], thrust [N] from the bracketed reduction (module docstring)."""
+    from scipy.optimize import brentq  # on first use: importing scipy.optimize takes 0.5 s
+
+    qs = 0.5 * density * airspeed**2 * aircraft.wing_area_m2  # eq 15 times S
+    weight = aircraft.mass_kg * GRAVITY_MPS2
+
+    def lift_balance(alpha: float) -> float:
+        return float(_lift_balance(alpha, aircraft, airspeed, gamma, qs))
+
+    lo, hi = alpha_bracket_rad
+    with np.errstate(all="ignore"):
+        g_lo, g_hi = lift_balance(lo), lift_balance(hi)
+    if not (np.isfinite(g_lo) and np.isfinite(g_hi)):
+        # the root finder must never meet NaN: say which magnitudes overflowed instead
+        # not a TrimError: no speed would trim this aircraft, its numbers are broken
+        raise NoSolutionError(_not_finite_message(aircraft.name, airspeed, weight, qs))
+    if g_lo * g_hi > 0:
+        # No trim inside the validity range: locate the one outside it, if any, to report it.
+        too_slow = g_hi < 0  # even the highest valid alpha gives too little lift
+        search = (hi, _ALPHA_SEARCH_RAD[1]) if too_slow else (_ALPHA_SEARCH_RAD[0], lo)
+        needed = np.nan
+        if search[0] < search[1] and lift_balance(search[0]) * lift_balance(search[1]) < 0:
+            needed = brentq(lift_balance, *search, xtol=1e-12)
+        raise _range_error(airspeed, needed, hi if too_slow else lo, too_slow=too_slow)
+    alpha = brentq(lift_balance, lo, hi, xtol=1e-14, rtol=4 * np.finfo(float).eps)
+    thrust, elevator = _thrust_and_elevator(alpha, aircraft, airspeed, gamma, qs)
     return float(alpha), float(elevator), float(thrust)
 
 
@@ -263,7 +396,7 @@ def trim(
     Parameters
     ----------
     aircraft
-        The aircraft (a single one, not a batch).
+        The aircraft (a single one, not a batch; :func:`trim_batch` trims a batch).
     airspeed_mps
         True airspeed [m/s], positive.
     altitude_m
@@ -290,6 +423,8 @@ def trim(
         elevator range, Mach below 1), naming the limit and the value needed; or if the solver
         fails.
     """
+    from scipy.optimize import root  # on first use: importing scipy.optimize takes 0.5 s
+
     if not np.isfinite(airspeed_mps) or airspeed_mps <= 0:
         raise InputError(f"airspeed_mps = {airspeed_mps:g} must be a positive number")
     if not np.isfinite(gamma_rad) or abs(gamma_rad) > np.pi / 3:
@@ -299,13 +434,7 @@ def trim(
     airspeed, altitude, gamma = float(airspeed_mps), float(altitude_m), float(gamma_rad)
     mach = airspeed / float(air.speed_of_sound_mps)
     if mach >= MAX_MACH:
-        raise TrimError(
-            f"no trim at {airspeed:g} m/s: Mach {mach:.3g} is beyond the model, whose "
-            f"aerodynamics are incompressible (Mach < {MAX_MACH:g})",
-            reason="mach_above_model",
-            value=mach,
-            limit=MAX_MACH,
-        )
+        raise _mach_error(airspeed, mach)
 
     bracket = (
         (aircraft.alpha_min_rad, aircraft.alpha_max_rad) if enforce_limits else _ALPHA_SEARCH_RAD
@@ -323,14 +452,15 @@ def trim(
     worst = float(np.max(np.abs(residuals)))
     if not np.isfinite(worst) or worst > TRIM_TOLERANCE:
         raise TrimError(
-            f"trim did not converge at {airspeed:g} m/s, {altitude:g} m: largest residual "
-            f"{worst:.3g} exceeds {TRIM_TOLERANCE:g} ({solution.message})",
+            f"{_not_converged_message(airspeed, altitude, worst)} ({solution.message})",
             reason="not_converged",
             value=worst,
             limit=TRIM_TOLERANCE,
         )
     if enforce_limits:
-        _check_limits(aircraft, airspeed, alpha, elevator, thrust)
+        for reason, broken, value, limit in _limit_checks(aircraft, alpha, elevator, thrust):
+            if broken:
+                raise _limit_error(reason, airspeed, float(value), float(limit))
     return TrimResult(
         aircraft=aircraft,
         airspeed_mps=airspeed,
@@ -344,61 +474,507 @@ def trim(
     )
 
 
-def _check_limits(
-    aircraft: Aircraft, airspeed: float, alpha: float, elevator: float, thrust: float
-) -> None:
-    """Raise :class:`TrimError` for a trim that needs more than the aircraft has."""
-    elevator_deg = f"elevator = {np.degrees(elevator):+.2f} deg, beyond the limit"
-    checks = (  # (reason, broken, what it needs, value, limit)
-        (
-            "thrust_above_max",
-            thrust > aircraft.thrust_max_N,
-            f"thrust = {thrust:.1f} N, above the maximum {aircraft.thrust_max_N:g} N",
-            thrust,
-            aircraft.thrust_max_N,
-        ),
-        (
-            "thrust_below_idle",
-            thrust < aircraft.thrust_idle_N,
-            f"thrust = {thrust:.1f} N, below idle {aircraft.thrust_idle_N:g} N",
-            thrust,
-            aircraft.thrust_idle_N,
-        ),
-        (
-            "elevator_above_max",
-            elevator > aircraft.elevator_max_rad,
-            f"{elevator_deg} {np.degrees(aircraft.elevator_max_rad):+.2f} deg",
-            elevator,
-            aircraft.elevator_max_rad,
-        ),
-        (
-            "elevator_below_min",
-            elevator < aircraft.elevator_min_rad,
-            f"{elevator_deg} {np.degrees(aircraft.elevator_min_rad):+.2f} deg",
-            elevator,
-            aircraft.elevator_min_rad,
-        ),
-        # the alpha bracket already guarantees these two; kept so no path returns out of range
-        (
-            "alpha_above_range",
-            alpha > aircraft.alpha_max_rad,
-            f"alpha = {np.degrees(alpha):.2f} deg, above the validity range",
-            alpha,
-            aircraft.alpha_max_rad,
-        ),
-        (
-            "alpha_below_range",
-            alpha < aircraft.alpha_min_rad,
-            f"alpha = {np.degrees(alpha):.2f} deg, below the validity range",
-            alpha,
-            aircraft.alpha_min_rad,
-        ),
+# --- N trims at once ---------------------------------------------------------------------------
+
+_BISECTION_XTOL_RAD = 1e-14  # the bisection's final bracket width [rad]; Newton then polishes
+_POLISH_STEPS = 6  # Newton steps of the 3x3 polish (two or three suffice from the bisection)
+_JACOBIAN_STEP = 1e-7  # relative finite-difference step of the polish's Jacobian [-]
+
+
+@dataclass(frozen=True)
+class BatchTrim:
+    """N trims, one per aircraft or condition, each with its own outcome.
+
+    Every array has N rows. Where a trim failed (``ok`` False) the trim values are NaN and
+    ``reason``, ``message``, ``value`` and ``limit`` say why, as the
+    :class:`~gffsim.errors.TrimError` of :func:`trim` would.
+
+    Attributes
+    ----------
+    aircraft
+        The aircraft as given: one aircraft, or a batch (:func:`~gffsim.aircraft.stack_aircraft`).
+    airspeed_mps, altitude_m, gamma_rad
+        The trim conditions, shape ``(N,)`` [m/s, m, rad].
+    ok
+        Whether each trim exists within the limits, shape ``(N,)``.
+    reason
+        ``""`` where ok, else the TrimError reason (``"thrust_above_max"``,
+        ``"alpha_above_range"``, ..., see :class:`~gffsim.errors.TrimError`) or ``"not_finite"``
+        where the balance overflows at the alpha limits (:func:`trim` raises
+        :class:`~gffsim.errors.NoSolutionError` there), shape ``(N,)``.
+    message
+        ``""`` where ok, else the one-line message of that error, shape ``(N,)``.
+    value, limit
+        The value a failed trim would need and the limit it breaks [SI, rad], NaN where ok or
+        unknown, shape ``(N,)``.
+    alpha_rad, theta_rad, elevator_rad, thrust_N
+        The trims [rad, rad, rad, N], shape ``(N,)``; NaN where not ok.
+    residuals
+        The trimmed (Vdot [m/s^2], alphadot [rad/s], qdot [rad/s^2]), shape ``(N, 3)``; each
+        below :data:`TRIM_TOLERANCE` where ok, NaN where no trim was solved.
+    """
+
+    aircraft: Aircraft | tuple[Aircraft, ...]
+    airspeed_mps: NDArray[np.float64]
+    altitude_m: NDArray[np.float64]
+    gamma_rad: NDArray[np.float64]
+    ok: NDArray[np.bool_]
+    reason: NDArray[np.str_]
+    message: NDArray[np.str_]
+    value: NDArray[np.float64]
+    limit: NDArray[np.float64]
+    alpha_rad: NDArray[np.float64]
+    theta_rad: NDArray[np.float64]
+    elevator_rad: NDArray[np.float64]
+    thrust_N: NDArray[np.float64]
+    residuals: NDArray[np.float64]
+
+    @property
+    def count(self) -> int:
+        """N, the number of trims."""
+        return int(self.ok.shape[0])
+
+    def __len__(self) -> int:
+        return self.count
+
+    @property
+    def states(self) -> NDArray[np.float64]:
+        """The trim states, shape ``(N, 6)`` in the :class:`~gffsim.dynamics.State` layout."""
+        x = np.zeros((self.count, len(State)))
+        x[:, State.AIRSPEED] = np.where(self.ok, self.airspeed_mps, np.nan)
+        x[:, State.ALPHA] = self.alpha_rad
+        x[:, State.THETA] = self.theta_rad
+        x[:, State.PITCH_RATE] = np.where(self.ok, 0.0, np.nan)
+        x[:, State.ALTITUDE] = np.where(self.ok, self.altitude_m, np.nan)
+        x[:, State.DISTANCE] = np.where(self.ok, 0.0, np.nan)
+        return x
+
+    @property
+    def inputs(self) -> NDArray[np.float64]:
+        """The trim inputs, shape ``(N, 2)`` in the :class:`~gffsim.dynamics.Input` layout."""
+        return np.stack([self.elevator_rad, self.thrust_N], axis=-1)
+
+    @property
+    def largest_residual(self) -> NDArray[np.float64]:
+        """Largest magnitude of each trim's residuals, shape ``(N,)`` (mixed SI units)."""
+        return np.max(np.abs(self.residuals), axis=-1)
+
+    def error(self, index: int) -> TrimError | None:
+        """The error that :func:`trim` gives for trim ``index``, or None where it is ok.
+
+        Parameters
+        ----------
+        index
+            Row of the batch, 0 to N - 1.
+
+        Returns
+        -------
+        TrimError or None
+            With the row's reason, message, value and limit.
+        """
+        if self.ok[index]:
+            return None
+        return TrimError(
+            str(self.message[index]),
+            reason=str(self.reason[index]),
+            value=float(self.value[index]),
+            limit=float(self.limit[index]),
+        )
+
+    def result(self, index: int) -> TrimResult:
+        """Trim ``index`` as a :class:`TrimResult` (with its own single aircraft).
+
+        Parameters
+        ----------
+        index
+            Row of the batch, 0 to N - 1.
+
+        Returns
+        -------
+        TrimResult
+            The same numbers as the row of this batch.
+
+        Raises
+        ------
+        TrimError
+            The row's error, where the trim failed.
+        """
+        error = self.error(index)
+        if error is not None:
+            raise error
+        return TrimResult(
+            aircraft=_aircraft_row(self.aircraft, index),
+            airspeed_mps=float(self.airspeed_mps[index]),
+            altitude_m=float(self.altitude_m[index]),
+            gamma_rad=float(self.gamma_rad[index]),
+            alpha_rad=float(self.alpha_rad[index]),
+            theta_rad=float(self.theta_rad[index]),
+            elevator_rad=float(self.elevator_rad[index]),
+            thrust_N=float(self.thrust_N[index]),
+            residuals=self.residuals[index].copy(),
+        )
+
+    def summary(self) -> dict[str, NDArray[np.generic]]:
+        """The batch as columns of N rows, for a table.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``airspeed_mps``, ``altitude_m``, ``gamma_rad``, ``alpha_rad``, ``theta_rad``,
+            ``elevator_rad``, ``thrust_N``, ``largest_residual`` (NaN where not ok), ``ok``
+            and ``reason`` (``""`` where ok).
+        """
+        return {
+            "airspeed_mps": self.airspeed_mps,
+            "altitude_m": self.altitude_m,
+            "gamma_rad": self.gamma_rad,
+            "alpha_rad": self.alpha_rad,
+            "theta_rad": self.theta_rad,
+            "elevator_rad": self.elevator_rad,
+            "thrust_N": self.thrust_N,
+            "largest_residual": np.where(self.ok, self.largest_residual, np.nan),
+            "ok": self.ok,
+            "reason": self.reason,
+        }
+
+    def __repr__(self) -> str:
+        reasons, counts = np.unique(self.reason[~self.ok], return_counts=True)
+        failed = ", ".join(f"{c} {r}" for r, c in zip(reasons, counts, strict=True))
+        return f"BatchTrim of {self.count} trims: {int(np.sum(self.ok))} ok" + (
+            f"; failed: {failed}" if failed else ""
+        )
+
+
+def _aircraft_row(aircraft: Aircraft | tuple[Aircraft, ...], index: int) -> Aircraft:
+    """Aircraft ``index`` of a batch, with float fields (a single aircraft is every row)."""
+    if isinstance(aircraft, tuple):
+        return aircraft[index]
+    if np.ndim(aircraft.mass_kg) == 0:
+        return aircraft
+
+    def row(obj: object) -> dict[str, Any]:
+        return {
+            f.name: float(value[index])
+            for f in dataclasses.fields(obj)  # type: ignore[arg-type]
+            if isinstance(value := getattr(obj, f.name), np.ndarray)
+        }
+
+    return dataclasses.replace(
+        aircraft, aero=dataclasses.replace(aircraft.aero, **row(aircraft.aero)), **row(aircraft)
     )
-    for reason, broken, needs, value, limit in checks:
-        if broken:
-            raise TrimError(
-                f"no trim at {airspeed:g} m/s: it needs {needs}",
-                reason=reason,
-                value=value,
-                limit=limit,
+
+
+def _batch_size(aircraft: Aircraft) -> int | None:
+    """N of a stacked batch, None for one aircraft."""
+    shape = np.shape(aircraft.mass_kg)
+    if shape == ():
+        return None
+    if len(shape) != 1:
+        raise InputError(f"a batch of aircraft needs fields of shape (N,), not {shape}")
+    return shape[0]
+
+
+def _condition(name: str, value: ArrayLike, size: int | None) -> NDArray[np.float64]:
+    """A trim condition as an (N,) array, or its scalar as a 0-d one; checked for shape."""
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number or an array of N numbers") from None
+    if array.ndim > 1 or (array.ndim == 1 and size is not None and array.shape[0] != size):
+        raise InputError(
+            f"{name} has shape {array.shape}; it must be a number or shape ({size or 'N'},)"
+            + (f" for the {size} aircraft" if size is not None else "")
+        )
+    return array
+
+
+def _first_bad(name: str, values: NDArray[np.float64], bad: NDArray[np.bool_], need: str) -> None:
+    if np.any(bad):
+        where = int(np.flatnonzero(bad)[0]) if values.ndim else None
+        shown_name = name if where is None else f"{name}[{where}]"
+        number = float(values if where is None else values[where])
+        raise InputError(f"{shown_name} = {number:g} {need}")
+
+
+def _bisect(
+    function: object,
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    g_lo: NDArray[np.float64],
+    active: NDArray[np.bool_],
+) -> NDArray[np.float64]:
+    """Roots of ``function`` in [lo, hi] where ``active`` (a sign change there), else NaN.
+
+    Vectorised bisection down to :data:`_BISECTION_XTOL_RAD`: robust, and at about 50
+    evaluations of ``function`` for the whole batch, as cheap as anything per root.
+    """
+    a, b = np.where(active, lo, 0.0), np.where(active, hi, 0.0)
+    negative_at_a = np.where(active, g_lo, 1.0) < 0
+    width = float(np.max(b - a, initial=0.0))
+    steps = int(np.ceil(np.log2(width / _BISECTION_XTOL_RAD))) + 1 if width > 0 else 0
+    for _ in range(steps):
+        middle = 0.5 * (a + b)
+        g_middle = function(middle)  # type: ignore[operator]
+        move_a = (g_middle < 0) == negative_at_a  # the sign change is in [middle, b]
+        a = np.where(move_a, middle, a)
+        b = np.where(move_a, b, middle)
+    return np.where(active, 0.5 * (a + b), np.nan)
+
+
+def trim_batch(
+    aircraft: Aircraft | Sequence[Aircraft],
+    airspeed_mps: ArrayLike,
+    altitude_m: ArrayLike,
+    gamma_rad: ArrayLike = 0.0,
+    *,
+    enforce_limits: bool = True,
+) -> BatchTrim:
+    """Trim N aircraft, or one aircraft at N conditions, at once, in steady straight flight.
+
+    The same balances and the same failures as :func:`trim`, solved for every row together
+    in numpy (module docstring); no exception for a row that cannot trim: its ``reason`` and
+    ``message`` say why.
+
+    Parameters
+    ----------
+    aircraft
+        One aircraft, a batch of N (:func:`~gffsim.aircraft.stack_aircraft`,
+        :meth:`gffsim.parameters.ParameterSet.batch`) or a list of N single aircraft.
+    airspeed_mps
+        True airspeed [m/s], positive: one for all, or shape ``(N,)``.
+    altitude_m
+        Geometric altitude [m], 0 to 20,000 m (ISA): one for all, or shape ``(N,)``.
+    gamma_rad
+        Flight-path angle [rad], positive climbing, within +-60 deg: one for all, or ``(N,)``.
+    enforce_limits
+        As for :func:`trim`: False solves within +-60 deg of alpha and checks no limit.
+
+    Returns
+    -------
+    BatchTrim
+        N trims; each row equals what :func:`trim` gives for it (alpha and elevator to about
+        1e-14 rad, thrust to about 1e-12 N here), or carries the reason it raises.
+
+    Raises
+    ------
+    InputError
+        For more than :data:`MAX_TRIM_BATCH` rows, conditions whose shapes do not match the
+        batch, or a bad airspeed, altitude or flight-path angle (naming its row).
+    """
+    rows: tuple[Aircraft, ...] | None = None
+    if isinstance(aircraft, Aircraft):
+        batch = aircraft
+    else:
+        rows = tuple(aircraft)
+        if not rows or not all(isinstance(a, Aircraft) for a in rows):
+            raise InputError("trim_batch needs an aircraft, a batch or a list of aircraft")
+        if len(rows) > MAX_TRIM_BATCH:
+            raise InputError(f"{len(rows):,} aircraft; a batch holds at most {MAX_TRIM_BATCH:,}")
+        if any(_batch_size(a) is not None for a in rows):
+            raise InputError("a list of aircraft for trim_batch must hold single aircraft")
+        try:
+            batch = stack_aircraft(rows)
+        except ValueError as error:
+            raise InputError(str(error)) from None
+    size = _batch_size(batch)
+    speed = _condition("airspeed_mps", airspeed_mps, size)
+    height = _condition("altitude_m", altitude_m, size)
+    path = _condition("gamma_rad", gamma_rad, size)
+    lengths = {a.shape[0] for a in (speed, height, path) if a.ndim == 1}
+    if size is not None:
+        lengths.add(size)
+    if len(lengths) > 1:
+        raise InputError(
+            f"airspeed_mps, altitude_m and gamma_rad have lengths {sorted(lengths)}; give one "
+            "number or N numbers each"
+        )
+    n = lengths.pop() if lengths else 1
+    if not 1 <= n <= MAX_TRIM_BATCH:
+        raise InputError(f"{n:,} trims; a batch holds 1 to {MAX_TRIM_BATCH:,}")
+    _first_bad("airspeed_mps", speed, ~(np.isfinite(speed) & (speed > 0)), "must be positive")
+    _first_bad(
+        "gamma_rad",
+        path,
+        ~(np.isfinite(path) & (np.abs(path) <= np.pi / 3)),
+        "must be within +-60 deg",
+    )
+    _first_bad(
+        "altitude_m",
+        height,
+        ~(np.isfinite(height) & (height >= MIN_ALTITUDE_M) & (height <= MAX_ALTITUDE_M)),
+        f"m is outside the ISA range {MIN_ALTITUDE_M:g} to {MAX_ALTITUDE_M:g} m",
+    )
+    airspeed, altitude, gamma = (
+        np.broadcast_to(a, (n,)).astype(float) for a in (speed, height, path)
+    )
+    with np.errstate(all="ignore"):  # overflowing rows are reported by name, never as warnings
+        return _solve_batch(batch, rows, airspeed, altitude, gamma, enforce_limits)
+
+
+def _solve_batch(
+    batch: Aircraft,
+    rows: tuple[Aircraft, ...] | None,
+    airspeed: NDArray[np.float64],
+    altitude: NDArray[np.float64],
+    gamma: NDArray[np.float64],
+    enforce_limits: bool,
+) -> BatchTrim:
+    """The vectorised solution of :func:`trim_batch` for checked (N,) conditions."""
+    n = airspeed.shape[0]
+    air = isa(altitude)
+    qs = 0.5 * air.density_kgpm3 * airspeed**2 * batch.wing_area_m2  # eq 15 times S
+    weight = np.broadcast_to(batch.mass_kg * GRAVITY_MPS2, (n,))
+    reason = np.full(n, "", dtype=object)
+    value, limit = np.full(n, np.nan), np.full(n, np.nan)
+    message = np.full(n, "", dtype=object)
+
+    def fail(
+        rows_failed: NDArray[np.bool_], tag: str, values: ArrayLike, limits: ArrayLike
+    ) -> None:
+        reason[rows_failed] = tag
+        value[rows_failed] = np.broadcast_to(values, (n,))[rows_failed]
+        limit[rows_failed] = np.broadcast_to(limits, (n,))[rows_failed]
+
+    # 1. Mach below 1
+    mach = airspeed / air.speed_of_sound_mps
+    too_fast = mach >= MAX_MACH
+    fail(too_fast, "mach_above_model", mach, MAX_MACH)
+    for i in np.flatnonzero(too_fast):
+        message[i] = str(_mach_error(float(airspeed[i]), float(mach[i])))
+
+    # 2. a sign change of g(alpha) inside the alpha range (the reduction of the module docstring)
+    if enforce_limits:
+        lo = np.broadcast_to(batch.alpha_min_rad, (n,)).astype(float)
+        hi = np.broadcast_to(batch.alpha_max_rad, (n,)).astype(float)
+    else:
+        lo, hi = np.full(n, _ALPHA_SEARCH_RAD[0]), np.full(n, _ALPHA_SEARCH_RAD[1])
+
+    def g(alpha: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.broadcast_to(_lift_balance(alpha, batch, airspeed, gamma, qs), (n,))
+
+    g_lo, g_hi = g(lo), g(hi)
+    pending = reason == ""
+    broken = pending & ~(np.isfinite(g_lo) & np.isfinite(g_hi))
+    reason[broken] = "not_finite"
+    for i in np.flatnonzero(broken):
+        name = rows[i].name if rows is not None else batch.name
+        message[i] = _not_finite_message(name, float(airspeed[i]), float(weight[i]), float(qs[i]))
+    pending = reason == ""
+    outside = pending & (g_lo * g_hi > 0)
+    if np.any(outside):  # locate the trim outside the range, if any, to report it
+        too_slow = g_hi < 0  # even the highest valid alpha gives too little lift
+        s_lo = np.where(too_slow, hi, _ALPHA_SEARCH_RAD[0])
+        s_hi = np.where(too_slow, _ALPHA_SEARCH_RAD[1], lo)
+        gs_lo, gs_hi = g(s_lo), g(s_hi)
+        searchable = outside & (s_lo < s_hi) & (gs_lo * gs_hi < 0)
+        needed = _bisect(g, s_lo, s_hi, gs_lo, searchable)
+        for i in np.flatnonzero(outside):
+            error = _range_error(
+                float(airspeed[i]),
+                float(needed[i]),
+                float(hi[i] if too_slow[i] else lo[i]),
+                too_slow=bool(too_slow[i]),
             )
+            reason[i], value[i], limit[i], message[i] = (
+                error.reason,
+                error.value,
+                error.limit,
+                str(error),
+            )
+    solvable = reason == ""
+
+    # 3. alpha by bisection, thrust and elevator in closed form (eqs 9 and 12)
+    alpha = _bisect(g, lo, hi, g_lo, solvable)
+    thrust, elevator = _thrust_and_elevator(alpha, batch, airspeed, gamma, qs)
+    z = np.stack([alpha, np.broadcast_to(elevator, (n,)), np.broadcast_to(thrust, (n,))], axis=-1)
+
+    # 4. Newton polish of the residuals of the equations of motion themselves
+    z, residuals = _polish(batch, z, airspeed, altitude, gamma, solvable)
+    worst = np.max(np.abs(residuals), axis=-1)
+    unconverged = solvable & ~(worst <= TRIM_TOLERANCE)  # NaN is not converged
+    fail(unconverged, "not_converged", worst, TRIM_TOLERANCE)
+    for i in np.flatnonzero(unconverged):
+        message[i] = _not_converged_message(float(airspeed[i]), float(altitude[i]), float(worst[i]))
+
+    # 5. the limits, in the order trim reports them
+    if enforce_limits:
+        for tag, over, needs, bound in _limit_checks(batch, z[:, 0], z[:, 1], z[:, 2]):
+            hit = (reason == "") & np.broadcast_to(over, (n,))
+            fail(hit, tag, needs, bound)
+            for i in np.flatnonzero(hit):
+                message[i] = str(
+                    _limit_error(tag, float(airspeed[i]), float(value[i]), float(limit[i]))
+                )
+
+    ok = reason == ""
+    trimmed = np.where(ok[:, None], z, np.nan)
+    return BatchTrim(
+        aircraft=rows if rows is not None else batch,
+        airspeed_mps=airspeed,
+        altitude_m=altitude,
+        gamma_rad=gamma,
+        ok=ok,
+        reason=reason.astype(str),
+        message=message.astype(str),
+        value=value,
+        limit=limit,
+        alpha_rad=trimmed[:, 0],
+        theta_rad=trimmed[:, 0] + gamma,
+        elevator_rad=trimmed[:, 1],
+        thrust_N=trimmed[:, 2],
+        residuals=np.where(solvable[:, None], residuals, np.nan),
+    )
+
+
+def _polish(
+    batch: Aircraft,
+    z: NDArray[np.float64],
+    airspeed: NDArray[np.float64],
+    altitude: NDArray[np.float64],
+    gamma: NDArray[np.float64],
+    active: NDArray[np.bool_],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Newton steps on (alpha, elevator, thrust) of shape (N, 3) until each residual stops
+    falling; the Jacobians by forward differences, solved as one stack. Returns the best z
+    of each row and its residuals (Vdot, alphadot, qdot)."""
+    n = z.shape[0]
+    balanced = list(_BALANCED)
+
+    def residual(zz: NDArray[np.float64]) -> NDArray[np.float64]:
+        x = np.zeros((n, len(State)))
+        x[:, State.AIRSPEED] = airspeed
+        x[:, State.ALPHA] = zz[:, 0]
+        x[:, State.THETA] = zz[:, 0] + gamma
+        x[:, State.ALTITUDE] = altitude
+        return longitudinal_derivatives(0.0, x, zz[:, 1:], batch)[:, balanced]
+
+    z = np.where(active[:, None], z, 0.0)
+    r = residual(z)
+    size = np.max(np.abs(r), axis=-1)
+    for _ in range(_POLISH_STEPS):
+        steps = _JACOBIAN_STEP * np.maximum(1.0, np.abs(z))
+        jacobian = np.empty((n, 3, 3))
+        for j in range(3):
+            shifted = z.copy()
+            shifted[:, j] += steps[:, j]
+            jacobian[:, :, j] = (residual(shifted) - r) / steps[:, j, None]
+        usable = (
+            active & np.isfinite(jacobian).all(axis=(1, 2)) & (np.abs(np.linalg.det(jacobian)) > 0)
+        )
+        if not np.any(usable):
+            break
+        delta = np.zeros_like(z)
+        delta[usable] = np.linalg.solve(jacobian[usable], -r[usable, :, None])[:, :, 0]
+        candidate = z + delta
+        r_new = residual(candidate)
+        size_new = np.max(np.abs(r_new), axis=-1)
+        better = usable & (size_new < size)
+        z = np.where(better[:, None], candidate, z)
+        r = np.where(better[:, None], r_new, r)
+        size = np.where(better, size_new, size)
+        # a row is done when its step stops helping or falls to rounding (a few ulp)
+        rounding = 8 * np.finfo(float).eps * np.maximum(1.0, np.abs(z))
+        active = better & np.any(np.abs(delta) > rounding, axis=-1)
+        if not np.any(active):
+            break
+    return z, r
