@@ -172,6 +172,10 @@ def _target(name: str) -> _Target:
             f"{low_text} to {_number(high)} {unit}{degrees}",
             False,
         )
+    if name.endswith("_deg"):  # the numbers are radians: a _deg name would mislead
+        raise InputError(
+            f"'{shown(name)}': give {name.removesuffix('_deg')}_rad, with the numbers in radians"
+        )
     try:
         parameter = ParameterSet([name]).parameters[0]
     except InputError:
