@@ -28,10 +28,18 @@ def agile(gff14):
     return gff14.replace(alpha_min_rad=-1.5, alpha_max_rad=1.5)
 
 
-def test_gff14_servo_values(servo):
+def test_gff14_servo_values(gff14, servo):
     assert servo.time_constant_s == 0.05
     assert servo.rate_limit_radps == pytest.approx(300 * DEG)
-    assert (servo.min_rad, servo.max_rad) == pytest.approx((-25 * DEG, 25 * DEG))
+    # the position limits are the aircraft's ([controls]); the servo holds none of its own
+    assert (gff14.elevator_min_rad, gff14.elevator_max_rad) == pytest.approx((-25 * DEG, 25 * DEG))
+    assert not hasattr(servo, "min_rad") and not hasattr(servo, "max_rad")
+    # by hand: a command of 1 rad from 0 with limits +-0.1 rad targets 0.1 rad: 0.1 / 0.05 = 2
+    # rad/s, inside the 5.24 rad/s rate limit; -1 rad targets -0.1 rad
+    assert servo.rate_radps(0.0, 1.0, -0.1, 0.1) == pytest.approx(2.0)
+    assert servo.rate_radps(0.0, -1.0, -0.1, 0.1) == pytest.approx(-2.0)
+    # 0.5 rad away with limits +-1 rad asks 10 rad/s: clipped to 300 deg/s
+    assert servo.rate_radps(0.0, 0.5, -1.0, 1.0) == pytest.approx(300 * DEG)
 
 
 def test_large_doublet_stays_inside_position_and_rate_limits(agile, trim_40mps, servo):
@@ -43,7 +51,7 @@ def test_large_doublet_stays_inside_position_and_rate_limits(agile, trim_40mps, 
         2.5,
         elevator=command,
         rate_hz=2000.0,
-        setup=FlightTestSetup(actuator=servo),
+        setup=FlightTestSetup(actuator=True),
     )
     assert run.completed
     surface = run.elevator_rad
@@ -64,7 +72,7 @@ def test_step_response_is_a_ramp_then_a_lag(agile, trim_40mps, servo):
         1.0,
         elevator=step(-5 * DEG, 0.2),
         rate_hz=1000.0,
-        setup=FlightTestSetup(actuator=servo),
+        setup=FlightTestSetup(actuator=True),
     )
     t = small.time_s
     target = trim_40mps.elevator_rad - 5 * DEG
@@ -80,7 +88,7 @@ def test_step_response_is_a_ramp_then_a_lag(agile, trim_40mps, servo):
         1.0,
         elevator=step(-40 * DEG, 0.2),
         rate_hz=1000.0,
-        setup=FlightTestSetup(actuator=servo),
+        setup=FlightTestSetup(actuator=True),
     )
     t = run.time_s
     distance = start + 25 * DEG
@@ -94,8 +102,37 @@ def test_step_response_is_a_ramp_then_a_lag(agile, trim_40mps, servo):
     np.testing.assert_allclose(run.elevator_rad[tail], expected, atol=1e-7)
 
 
+def test_the_servo_stops_at_the_aircraft_limits_when_they_change(agile, trim_40mps):
+    # the aircraft owns the limits: narrowed to +-10 deg, a -40 deg step stops at -10 deg
+    narrow = agile.replace(elevator_min_rad=-10 * DEG, elevator_max_rad=10 * DEG)
+    run = simulate(
+        narrow,
+        trim_40mps,
+        1.0,
+        elevator=step(-40 * DEG, 0.2),
+        rate_hz=1000.0,
+        setup=FlightTestSetup(actuator=True),
+    )
+    # the target is the -10 deg limit, not the -25 deg of the servo's model file: ramp at
+    # 300 deg/s until 15 deg from it, then the lag, as in the closed form above
+    start = trim_40mps.elevator_rad
+    t = run.time_s
+    t_ramp = (start + 10 * DEG - 300 * DEG * 0.05) / (300 * DEG)
+    assert t_ramp > 0  # the step does ramp first
+    ramp = (t >= 0.2) & (t <= 0.2 + t_ramp)
+    np.testing.assert_allclose(
+        run.elevator_rad[ramp], start - 300 * DEG * (t[ramp] - 0.2), atol=1e-8
+    )
+    tail = t > 0.2 + t_ramp
+    expected = -10 * DEG + 15 * DEG * np.exp(-(t[tail] - 0.2 - t_ramp) / 0.05)
+    np.testing.assert_allclose(run.elevator_rad[tail], expected, atol=1e-7)
+    assert run.elevator_rad.min() >= -10 * DEG - 1e-9
+
+
 def test_bad_servo():
     with pytest.raises(InputError, match="positive"):
-        Actuator(0.0, 1.0, -0.4, 0.4)
-    with pytest.raises(InputError, match="below max_rad"):
-        Actuator(0.05, 1.0, 0.4, -0.4)
+        Actuator(0.0, 1.0)
+    with pytest.raises(InputError, match="finite"):
+        Actuator(math.nan, 1.0)
+    with pytest.raises(TypeError):  # the position limits are the aircraft's now
+        Actuator(0.05, 1.0, -0.4, 0.4)  # type: ignore[call-arg]

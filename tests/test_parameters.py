@@ -21,9 +21,12 @@ from gffsim.aircraft import aircraft_to_data, load_aircraft, parse_aircraft
 from gffsim.aircraft.files import AircraftFile, read_aircraft_file
 from gffsim.dynamics import longitudinal_derivatives
 from gffsim.errors import InputError, ModelFileError
+from gffsim.inputs import step
 from gffsim.parameters import MAX_BATCH, PARAMETER_FIELDS, ParameterSet
+from gffsim.simulate import simulate
 from gffsim.tomlfiles import schema_fields
 from gffsim.trim import trim
+from gffsim.vehicle import FlightTestSetup
 
 NAMES = ["CD0", "aerodynamics.Cm_q_per_rad", "mass_kg", "inertia_yy_kgm2", "alpha_max_deg"]
 
@@ -51,7 +54,7 @@ def test_theta_holds_the_model_file_values_in_si_and_radians(gff14):
 
 def test_every_field_of_the_aircraft_own_tables_maps_back_to_the_file():
     """All 20 parameters: theta -> aircraft -> model-file tables gives theta (degrees by hand)."""
-    base = load_aircraft("gff14").replace(engine=None, actuator=None)
+    base = load_aircraft("gff14")  # with its engine and servo: the limits are the aircraft's
     ps = ParameterSet(PARAMETER_FIELDS)
     theta = ps.vector(base) * (1.0 + 0.01 * np.arange(1, len(ps) + 1) / len(ps))
     data = aircraft_to_data(ps.aircraft(base, theta))
@@ -202,21 +205,72 @@ def test_provenance_stays_with_the_aircraft_and_out_of_theta(gff14):
     changed = ps.aircraft(gff14, theta)
     assert changed.name == gff14.name and changed.description == gff14.description
     assert dict(changed.sources) == dict(gff14.sources) and gff14.sources
-    assert changed.engine is gff14.engine and changed.sensors == gff14.sensors
+    assert changed.engine == gff14.engine and changed.actuator is gff14.actuator
+    assert changed.sensors == gff14.sensors
     assert theta.dtype == np.float64 and theta.shape == (len(NAMES),)
     assert not {"name", "sources", "description"} & set(ps.names)
     assert gff14.aero.cd0 == 0.025  # the base is untouched (the file's value)
 
 
-def test_a_limit_the_engine_or_servo_copies_is_not_changed_behind_its_back(gff14):
+def test_thrust_max_from_theta_drives_the_engine_of_the_aircraft(gff14):
+    """The aircraft owns the thrust limits: theta's thrust_max_N = 200 N is what its engine does.
+
+    By hand: full throttle commands T_max = 200 N, reached by the first-order spool
+    T(t) = 200 - (200 - T0) exp(-(t - 1) / 1.2) after a step at 1 s (tau_up = 1.2 s); the trim
+    throttle is (T0 - 7) / (200 - 7), T0 being the trim thrust (which T_max does not change).
+    """
     thrust = ParameterSet(["thrust_max_N"])
-    with pytest.raises(InputError, match="engine that keeps its own copy"):
-        thrust.aircraft(gff14, [200.0])
-    assert thrust.aircraft(gff14, [160.0]) == gff14  # the same value is no change
-    bare = gff14.replace(engine=None)
-    assert thrust.aircraft(bare, [200.0]).thrust_max_N == 200.0
-    with pytest.raises(InputError, match=r"row 1 of theta: .*actuator"):
-        ParameterSet(["elevator_max_deg"]).batch(gff14, [[gff14.elevator_max_rad], [0.3]])
+    strong = thrust.aircraft(gff14, [200.0])
+    assert strong.engine == gff14.engine  # the same engine, now under the new limit
+    start = trim(strong, 40.0, 100.0)
+    t0 = start.thrust_N
+    assert start.throttle == pytest.approx((t0 - 7.0) / (200.0 - 7.0), rel=1e-12)
+    engine = strong.engine
+    assert engine.thrust_command_N(1.0, strong.thrust_idle_N, strong.thrust_max_N) == 200.0
+    # steady at full throttle: 200 N is a fixed point of the spool, 160 N is not
+    assert engine.thrust_rate_Nps(200.0, 1.0, strong.thrust_idle_N, strong.thrust_max_N) == 0.0
+    assert engine.thrust_rate_Nps(160.0, 1.0, strong.thrust_idle_N, strong.thrust_max_N) > 0.0
+    run = simulate(
+        strong, start, 12.0, throttle_increment=step(1.0, 1.0), setup=FlightTestSetup(engine=True)
+    )
+    assert run.completed, run.stop_reason
+    t = run.time_s
+    expected = np.where(t < 1.0, t0, 200.0 - (200.0 - t0) * np.exp(-(t - 1.0) / 1.2))
+    np.testing.assert_allclose(run.thrust_N, expected, atol=1e-6)
+    assert run.thrust_N[-1] == pytest.approx(200.0, abs=200 * math.exp(-11 / 1.2))
+    assert run.thrust_N.max() > 199.0  # well past the engine file's 160 N
+
+
+def test_elevator_limits_from_theta_stop_the_servo(gff14):
+    """The servo's position limits are the aircraft's: elevator_min_deg = -10 stops it there."""
+    agile = gff14.replace(alpha_min_rad=-1.5, alpha_max_rad=1.5)  # violent input, no alpha stop
+    limits = ParameterSet(["elevator_min_deg", "elevator_max_deg"])
+    narrow = limits.aircraft(agile, [math.radians(-10.0), math.radians(10.0)])
+    start = trim(narrow, 40.0, 100.0)
+    run = simulate(
+        narrow,
+        start,
+        1.0,
+        elevator=step(math.radians(-40.0), 0.2),
+        rate_hz=1000.0,
+        setup=FlightTestSetup(actuator=True),
+    )
+    # the command goes to 7.9 - 40 deg; the surface stops at -10 deg (not the file's -25 deg)
+    assert run.extra["elevator_cmd_rad"].min() < math.radians(-30.0)
+    assert run.elevator_rad.min() >= math.radians(-10.0) - 1e-9
+    # 0.8 s after the step, 16 lags of 0.05 s: within 15 deg e^-15 of the limit by hand
+    assert run.elevator_rad[-1] == pytest.approx(math.radians(-10.0), abs=math.radians(15) * 1e-6)
+
+
+def test_a_batch_of_thrust_limits_keeps_the_engine_and_gives_each_row_its_own_limit(gff14):
+    batch = ParameterSet(["thrust_max_N"]).batch(gff14, [[160.0], [200.0], [120.0]])
+    assert batch.engine == gff14.engine
+    # full-throttle command, row by row: T_max of each row
+    command = batch.engine.thrust_command_N(1.0, batch.thrust_idle_N, batch.thrust_max_N)
+    np.testing.assert_array_equal(command, [160.0, 200.0, 120.0])
+    # half throttle: 7 + 0.5 (T_max - 7) by hand
+    half = batch.engine.thrust_command_N(0.5, batch.thrust_idle_N, batch.thrust_max_N)
+    np.testing.assert_allclose(half, [83.5, 103.5, 63.5], rtol=1e-15)
 
 
 def test_importing_the_module_loads_no_pydantic():

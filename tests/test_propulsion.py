@@ -3,6 +3,7 @@ form, the rate limit, and fuel flow; in isolation and inside the simulation."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -21,9 +22,9 @@ def p160(gff14):
     return gff14.engine
 
 
-def spool(engine, thrust0, throttle, times):
+def spool(engine, thrust0, throttle, times, idle_N=7.0, max_N=160.0):
     sol = solve_ivp(
-        lambda t, y: engine.thrust_rate_Nps(y, throttle),
+        lambda t, y: engine.thrust_rate_Nps(y, throttle, idle_N, max_N),
         (0, times[-1]),
         [thrust0],
         rtol=1e-11,
@@ -33,12 +34,18 @@ def spool(engine, thrust0, throttle, times):
     return sol.sol(times)[0]
 
 
-def test_the_gff14_engine_is_the_documented_jetcat(p160):
-    assert (p160.thrust_idle_N, p160.thrust_max_N) == (7.0, 160.0)
+def test_the_gff14_engine_is_the_documented_jetcat(gff14, p160):
+    # the thrust limits are the aircraft's ([propulsion]); the engine holds none of its own
+    assert (gff14.thrust_idle_N, gff14.thrust_max_N) == (7.0, 160.0)
+    assert not hasattr(p160, "thrust_max_N") and not hasattr(p160, "thrust_idle_N")
     assert p160.fuel_flow_idle_kgps == pytest.approx(0.096 / 60)
     assert p160.fuel_flow_max_kgps == pytest.approx(0.468 / 60)
-    assert p160.thrust_command_N(0.5) == pytest.approx(83.5)
-    assert p160.throttle_for_thrust(83.5) == pytest.approx(0.5)
+    # 7 + 0.5 (160 - 7) = 83.5 N by hand
+    assert p160.thrust_command_N(0.5, 7.0, 160.0) == pytest.approx(83.5)
+    assert p160.throttle_for_thrust(83.5, 7.0, 160.0) == pytest.approx(0.5)
+    assert gff14.throttle_for_thrust(83.5) == pytest.approx(0.5)
+    # the throttle is clipped to [0, 1]
+    assert p160.thrust_command_N(np.array([-0.5, 1.5]), 7.0, 160.0) == pytest.approx([7.0, 160.0])
 
 
 def test_idle_to_95_percent_in_about_3_6_s_and_max_to_5_percent_in_about_1_6_s(p160):
@@ -58,7 +65,7 @@ def test_idle_to_95_percent_in_about_3_6_s_and_max_to_5_percent_in_about_1_6_s(p
 
 
 def test_the_rate_limit_is_exact(p160):
-    slow = Engine(**{**p160.__dict__, "thrust_rate_limit_Nps": 20.0})
+    slow = dataclasses.replace(p160, thrust_rate_limit_Nps=20.0)
     t = np.linspace(0, 10, 1001)
     thrust = spool(slow, 7.0, 1.0, t)
     # ramp at exactly 20 N/s until the lag asks for less: (160 - T)/1.2 = 20 at T = 136 N
@@ -68,13 +75,16 @@ def test_the_rate_limit_is_exact(p160):
 
 
 def test_fuel_flow_is_linear_in_thrust(p160):
-    assert p160.fuel_flow_kgps(7.0) == pytest.approx(0.0016)
-    assert p160.fuel_flow_kgps(160.0) == pytest.approx(0.0078)
-    assert p160.fuel_flow_kgps(83.5) == pytest.approx(0.0047)
+    assert p160.fuel_flow_kgps(7.0, 7.0, 160.0) == pytest.approx(0.0016)
+    assert p160.fuel_flow_kgps(160.0, 7.0, 160.0) == pytest.approx(0.0078)
+    assert p160.fuel_flow_kgps(83.5, 7.0, 160.0) == pytest.approx(0.0047)
+    # with the aircraft's maximum at 200 N, 200 N is the maximum flow and 103.5 N the middle
+    assert p160.fuel_flow_kgps(200.0, 7.0, 200.0) == pytest.approx(0.0078)
+    assert p160.fuel_flow_kgps(103.5, 7.0, 200.0) == pytest.approx(0.0047)
 
 
 def test_throttle_step_in_the_simulation_follows_the_closed_form(gff14, trim_40mps, p160):
-    setup = FlightTestSetup(engine=p160)
+    setup = FlightTestSetup(engine=True)
     run = simulate(gff14, trim_40mps, 6.0, throttle_increment=step(1.0, 1.0), setup=setup)
     t = run.time_s
     t0 = trim_40mps.thrust_N
@@ -88,32 +98,43 @@ def test_throttle_step_in_the_simulation_follows_the_closed_form(gff14, trim_40m
 
 
 def test_fuel_burn_lowers_the_mass_by_the_integral_of_fuel_flow(gff14, trim_40mps, p160):
-    run = simulate(gff14, trim_40mps, 60.0, setup=FlightTestSetup(engine=p160, burn_fuel=True))
+    run = simulate(gff14, trim_40mps, 60.0, setup=FlightTestSetup(engine=True, burn_fuel=True))
     burned = run.extra["fuel_burned_kg"]
-    flow = p160.fuel_flow_kgps(run.thrust_N)
+    flow = p160.fuel_flow_kgps(run.thrust_N, 7.0, 160.0)
     assert burned[-1] == pytest.approx(np.trapezoid(flow, run.time_s), rel=1e-6)
     assert run.extra["mass_kg"][-1] == pytest.approx(20.0 - burned[-1])
-    assert burned[-1] == pytest.approx(60 * p160.fuel_flow_kgps(trim_40mps.thrust_N), rel=1e-3)
+    steady = p160.fuel_flow_kgps(trim_40mps.thrust_N, 7.0, 160.0)
+    assert burned[-1] == pytest.approx(60 * steady, rel=1e-3)
 
 
 def test_engine_errors(p160, gff14, trim_40mps):
     with pytest.raises(InputError, match="outside JetCat P160's range"):
-        p160.throttle_for_thrust(200.0)
+        p160.throttle_for_thrust(200.0, 7.0, 160.0)
+    with pytest.raises(InputError, match="outside JetCat P160's range"):
+        gff14.throttle_for_thrust(200.0)
+    with pytest.raises(InputError, match="thrust_idle_N < thrust_max_N"):
+        p160.throttle_for_thrust(50.0, 160.0, 7.0)
+    with pytest.raises(InputError, match="no engine model"):
+        gff14.replace(engine=None).throttle_for_thrust(50.0)
+    with pytest.raises(InputError, match="belongs to no aircraft"):
+        dataclasses.replace(p160).throttle_for_thrust(50.0)
     with pytest.raises(InputError, match="throttle_increment, not a thrust input"):
-        simulate(gff14, trim_40mps, 1.0, thrust=step(1.0, 0.5), setup=FlightTestSetup(engine=p160))
+        simulate(gff14, trim_40mps, 1.0, thrust=step(1.0, 0.5), setup=FlightTestSetup(engine=True))
     with pytest.raises(InputError, match="needs an engine"):
         simulate(gff14, trim_40mps, 1.0, throttle_increment=step(0.1, 0.5))
     with pytest.raises(InputError, match="positive"):
-        Engine(**{**p160.__dict__, "spool_up_time_constant_s": 0.0})
+        dataclasses.replace(p160, spool_up_time_constant_s=0.0)
+    with pytest.raises(TypeError, match="thrust_max_N"):  # the limits are the aircraft's now
+        Engine("x", 1.2, 0.5, 400.0, 0.001, 0.008, 2.5, thrust_max_N=160.0)  # type: ignore[call-arg]
 
 
 def test_a_run_that_burns_its_fuel_stops_when_the_tank_is_empty(gff14, trim_40mps, p160):
-    small_tank = Engine(**{**p160.__dict__, "fuel_capacity_kg": 0.05})
+    small_tank = gff14.replace(engine=dataclasses.replace(p160, fuel_capacity_kg=0.05))
     run = simulate(
-        gff14, trim_40mps, 120.0, setup=FlightTestSetup(engine=small_tank, burn_fuel=True)
+        small_tank, trim_40mps, 120.0, setup=FlightTestSetup(engine=True, burn_fuel=True)
     )
     # at trim thrust the flow is constant: 0.05 kg lasts 0.05 / flow seconds
-    flow = small_tank.fuel_flow_kgps(trim_40mps.thrust_N)
+    flow = p160.fuel_flow_kgps(trim_40mps.thrust_N, 7.0, 160.0)
     assert "fuel exhausted" in run.stop_reason
     assert run.stop_time_s == pytest.approx(0.05 / flow, rel=1e-3)
     assert run.extra["fuel_burned_kg"][-1] <= 0.05 + 1e-9
@@ -128,7 +149,7 @@ def test_the_throttle_input_is_an_increment_over_the_trim_throttle(gff14, trim_4
         trim_40mps,
         2.0,
         throttle_increment=step(0.2, 1.0),
-        setup=FlightTestSetup(engine=p160),
+        setup=FlightTestSetup(engine=True),
     )
     command = run.extra["throttle_cmd"]
     assert command[0] == pytest.approx(trim_throttle, rel=1e-12)
@@ -136,5 +157,5 @@ def test_the_throttle_input_is_an_increment_over_the_trim_throttle(gff14, trim_4
     assert run.maneuver == "throttle step +0.2 at 1 s"
     with pytest.raises(TypeError, match="throttle"):  # the old name is gone, not ignored
         simulate(
-            gff14, trim_40mps, 1.0, throttle=step(0.2, 0.5), setup=FlightTestSetup(engine=p160)
+            gff14, trim_40mps, 1.0, throttle=step(0.2, 0.5), setup=FlightTestSetup(engine=True)
         )

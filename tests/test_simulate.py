@@ -296,10 +296,10 @@ def test_a_sensor_at_1e9_hz_is_refused_naming_its_rate(gff14, trim_40mps):
     fast = Sensor("alpha_rad", noise_std=0.0, bias=0.0, rate_hz=1e9, resolution=0.0, delay_s=0.0)
     message = _refused_quickly(
         "sensor alpha_rad: rate_hz = 1e\\+09 Hz",
-        gff14,
+        gff14.replace(sensors=(fast,)),
         trim_40mps,
         2.0,
-        setup=FlightTestSetup(sensors=(fast,)),
+        setup=FlightTestSetup(sensors=True),
     )
     assert "2e+09 samples" in message and "limit is 2e+07" in message  # 2 s x 1e9 Hz, by hand
 
@@ -308,14 +308,14 @@ def test_a_servo_time_constant_of_1e_300_s_is_refused_as_stiff(gff14, trim_40mps
     from gffsim.actuators import Actuator
     from gffsim.vehicle import FlightTestSetup
 
-    servo = Actuator(time_constant_s=1e-300, rate_limit_radps=5.0, min_rad=-0.4, max_rad=0.4)
+    servo = Actuator(time_constant_s=1e-300, rate_limit_radps=5.0)
     _refused_quickly(
         "servo's time_constant_s is 1e-300 s, which makes the equations stiff",
-        gff14,
+        gff14.replace(actuator=servo),
         trim_40mps,
         2.0,
         elevator=DOUBLET,
-        setup=FlightTestSetup(actuator=servo),
+        setup=FlightTestSetup(actuator=True),
     )
     # an airframe with a vanishing inertia is as stiff (pitch damping M_q ~ 1 / I_yy)
     _refused_quickly(
@@ -331,8 +331,14 @@ def test_a_fast_but_real_servo_still_runs(gff14, trim_40mps):
     from gffsim.actuators import Actuator
     from gffsim.vehicle import FlightTestSetup
 
-    servo = Actuator(time_constant_s=1e-3, rate_limit_radps=10.0, min_rad=-0.4, max_rad=0.4)
-    run = simulate(gff14, trim_40mps, 3.0, elevator=DOUBLET, setup=FlightTestSetup(actuator=servo))
+    servo = Actuator(time_constant_s=1e-3, rate_limit_radps=10.0)
+    run = simulate(
+        gff14.replace(actuator=servo),
+        trim_40mps,
+        3.0,
+        elevator=DOUBLET,
+        setup=FlightTestSetup(actuator=True),
+    )
     # a 1 ms lag follows the 1 deg command to within a few percent 0.25 s into the pulse
     assert run.elevator_rad[125] == pytest.approx(trim_40mps.elevator_rad + math.radians(1.0))
 
@@ -442,7 +448,7 @@ def test_title_names_speed_altitude_manoeuvre_and_additions(gff14, trim_40mps):
         "elevator 3-2-1-1 -2 deg, start 0.2 s, unit pulse 0.1 s"
     )
     setup = FlightTestSetup(
-        engine=gff14.engine,
+        engine=True,
         turbulence="light",
         gusts=(DiscreteGust("w", 3.0, 0.5, 0.2),),
         seed=4,
@@ -585,7 +591,7 @@ def test_a_sampled_throttle_increment_equals_its_step(gff14, trim_40mps):
     from gffsim.inputs import Sampled
     from gffsim.vehicle import FlightTestSetup
 
-    setup = FlightTestSetup(engine=gff14.engine)
+    setup = FlightTestSetup(engine=True)
     t = np.arange(0.0, 10.0, 0.01)
     replay = simulate(
         gff14, trim_40mps, 10.0, setup=setup, throttle_increment=Sampled(t, 0.2 * (t >= 2.0))
@@ -601,12 +607,16 @@ def test_a_sampled_input_with_a_stiff_servo_is_refused_before_the_work(gff14, tr
     from gffsim.vehicle import FlightTestSetup
 
     # 1e-7 s: steps of 2.5e-8 s, 4e8 of them for 10 s, beyond the bound of the work
-    servo = Actuator(time_constant_s=1e-7, rate_limit_radps=5.0, min_rad=-0.4, max_rad=0.4)
+    servo = Actuator(time_constant_s=1e-7, rate_limit_radps=5.0)
     t, u = _logged_elevator(10.0)
     start = time.perf_counter()
     with pytest.raises(InputError, match=r"fixed steps of at most 2\.5e-08 s \(the servo's"):
         simulate(
-            gff14, trim_40mps, 10.0, elevator=Sampled(t, u), setup=FlightTestSetup(actuator=servo)
+            gff14.replace(actuator=servo),
+            trim_40mps,
+            10.0,
+            elevator=Sampled(t, u),
+            setup=FlightTestSetup(actuator=True),
         )
     assert time.perf_counter() - start < 1.0  # refused before the work
 
@@ -616,7 +626,7 @@ def test_a_held_input_through_servo_and_engine_matches_the_tight_reference(gff14
     from gffsim.vehicle import FlightTestSetup
 
     # the servo lag (50 ms) and the spool are integrated by the same fixed steps
-    setup = FlightTestSetup(engine=gff14.engine, actuator=gff14.actuator, burn_fuel=True)
+    setup = FlightTestSetup(engine=True, actuator=True, burn_fuel=True)
     t, u = _logged_elevator(5.0)
     fixed = simulate(gff14, trim_40mps, 5.0, elevator=Sampled(t, u), setup=setup)
     reference = simulate(

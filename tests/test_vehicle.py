@@ -27,7 +27,7 @@ def test_servo_and_engine_at_trim_change_nothing_in_steady_flight(gff14, trim_40
     # starting in trim with the servo at the trim elevator and the spool at the trim thrust,
     # and no input, the composed vehicle stays at trim; the throttle map's round-off (one ulp of
     # thrust) leaves only integrator-level noise, well inside rtol = 1e-9 of each state
-    setup = FlightTestSetup(engine=gff14.engine, actuator=gff14.actuator)
+    setup = FlightTestSetup(engine=True, actuator=True)
     run = simulate(gff14, trim_40mps, 20.0, setup=setup)
     drift = np.abs(run.states - trim_40mps.state)
     drift[:, 5] = np.abs(run.distance_m - 40.0 * run.time_s)
@@ -38,9 +38,7 @@ def test_servo_and_engine_at_trim_change_nothing_in_steady_flight(gff14, trim_40
 
 def test_a_servo_lags_the_core_response(gff14, trim_40mps):
     core = simulate(gff14, trim_40mps, 5.0, elevator=DOUBLET)
-    servo = simulate(
-        gff14, trim_40mps, 5.0, elevator=DOUBLET, setup=FlightTestSetup(actuator=gff14.actuator)
-    )
+    servo = simulate(gff14, trim_40mps, 5.0, elevator=DOUBLET, setup=FlightTestSetup(actuator=True))
     # the pitch-rate peak comes later and lower behind a 0.05 s lag
     k_core, k_servo = np.argmin(core.pitch_rate_radps), np.argmin(servo.pitch_rate_radps)
     assert servo.time_s[k_servo] > core.time_s[k_core]

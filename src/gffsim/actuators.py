@@ -1,6 +1,8 @@
 """The elevator servo: position limits, rate limit and a first-order lag.
 
-d(delta)/dt = clip((clip(delta_cmd, min, max) - delta) / tau, -rate, +rate).
+d(delta)/dt = clip((clip(delta_cmd, min, max) - delta) / tau, -rate, +rate),
+
+with min and max the aircraft's elevator limits (its model file's ``[controls]``), passed in.
 
 Saturating the command keeps the surface inside its position limits (a lag from inside the range
 never leaves it), and clipping the rate keeps |d(delta)/dt| <= rate at every instant: both limits
@@ -23,7 +25,11 @@ __all__ = ["Actuator"]
 
 @dataclass(frozen=True)
 class Actuator:
-    """A position-limited, rate-limited first-order servo.
+    """A rate-limited first-order servo.
+
+    The position limits are not the servo's: they are the aircraft's ``elevator_min_rad`` and
+    ``elevator_max_rad`` (``[controls]`` of its model file), passed to :meth:`rate_radps`, so
+    changing them on the aircraft changes what the servo does.
 
     Attributes
     ----------
@@ -31,25 +37,25 @@ class Actuator:
         Lag tau [s].
     rate_limit_radps
         Largest |d(delta)/dt| [rad/s].
-    min_rad, max_rad
-        Position limits [rad].
     """
 
     time_constant_s: float
     rate_limit_radps: float
-    min_rad: float
-    max_rad: float
 
     def __post_init__(self) -> None:
-        values = (self.time_constant_s, self.rate_limit_radps, self.min_rad, self.max_rad)
+        values = (self.time_constant_s, self.rate_limit_radps)
         if not all(math.isfinite(v) for v in values):
             raise InputError("actuator figures must be finite")
         if self.time_constant_s <= 0 or self.rate_limit_radps <= 0:
             raise InputError("actuator time constant and rate limit must be positive")
-        if self.min_rad >= self.max_rad:
-            raise InputError("actuator min_rad must be below max_rad")
 
-    def rate_radps(self, position_rad: ArrayLike, command_rad: ArrayLike) -> NDArray[np.float64]:
+    def rate_radps(
+        self,
+        position_rad: ArrayLike,
+        command_rad: ArrayLike,
+        min_rad: ArrayLike,
+        max_rad: ArrayLike,
+    ) -> NDArray[np.float64]:
         """Surface rate for a position and a command [rad/s].
 
         Parameters
@@ -58,8 +64,10 @@ class Actuator:
             Current surface position [rad].
         command_rad
             Commanded position [rad]; saturated to the limits first.
+        min_rad, max_rad
+            The aircraft's elevator limits [rad].
         """
         # clip the command to the limits, then the rate (np.clip is slow on scalars)
-        target = np.minimum(np.maximum(command_rad, self.min_rad), self.max_rad)
+        target = np.minimum(np.maximum(command_rad, min_rad), max_rad)
         lag = (target - np.asarray(position_rad, dtype=float)) / self.time_constant_s
         return np.minimum(np.maximum(lag, -self.rate_limit_radps), self.rate_limit_radps)

@@ -13,7 +13,9 @@ where they live. Reading them loads the model-file reader (pydantic) when the fi
 set is made; importing this module does not.
 
 Provenance stays with the aircraft: an aircraft made from theta keeps the base aircraft's name,
-description, sources, engine, servo and sensors; none of them is part of theta.
+description, sources, engine, servo and sensors; none of them is part of theta. The thrust and
+elevator limits are the aircraft's alone (the engine and servo read them from it), so a theta
+holding ``thrust_max_N`` or ``elevator_max_rad`` changes what the engine and servo do.
 
 Only the per-field ranges are checked. The model file's rules between fields (alpha_min below
 alpha_max, idle thrust at most maximum thrust, the aspect ratio and radius of gyration, the
@@ -74,15 +76,6 @@ MAX_BATCH = 100_000
 so 6 s for the most)."""
 
 _AERO_FIELDS = frozenset(f.name for f in fields(AeroDerivatives))
-
-# fields that a subsystem of the aircraft holds a copy of (its own owner is still to be chosen):
-# a parameter set refuses to change them on an aircraft that carries that subsystem
-_COPIED_BY = {
-    "thrust_max_N": "engine",
-    "thrust_idle_N": "engine",
-    "elevator_min_rad": "actuator",
-    "elevator_max_rad": "actuator",
-}
 
 
 def _number(value: float) -> str:
@@ -381,25 +374,13 @@ class ParameterSet:
         Raises
         ------
         InputError
-            For a bad theta (see :meth:`check`), a batch as the base, or a change of a value
-            that the base's engine or servo holds a copy of (thrust or elevator limits).
+            For a bad theta (see :meth:`check`) or a batch as the base.
         """
         values = self.check(theta)
         if values.ndim != 1:
             raise InputError(f"theta has shape {values.shape}; one aircraft needs ({len(self)},)")
         self._check_base(base)
         changes = {p.attribute: float(v) for p, v in zip(self._parameters, values, strict=True)}
-        for attribute, subsystem in _COPIED_BY.items():
-            if (
-                attribute in changes
-                and getattr(base, subsystem) is not None
-                and changes[attribute] != getattr(base, attribute)
-            ):
-                raise InputError(
-                    f"parameter {attribute}: aircraft '{shown(base.name)}' has an {subsystem} "
-                    f"that keeps its own copy of it, so a parameter set cannot change it; "
-                    f"use the aircraft without its {subsystem}"
-                )
         return base.replace(**changes)
 
     def batch(self, base: Aircraft, theta: ArrayLike) -> Aircraft:

@@ -102,12 +102,12 @@ def save_figure(figure: Figure, path: str | Path) -> Path:
 def _rehearsal_panels(result: SimulationResult) -> list[tuple[str, str, float]]:
     """The panels a flight-test setup adds: n_z, the gusts, thrust and throttle."""
     setup = result.setup
-    if not (setup.engine is not None or setup.sensors or setup.has_wind):
+    if not (setup.engine or setup.sensors or setup.has_wind):
         return []
     panels = [("nz_g", "load factor $n_z$ [g]", 1.0)]
     if "gust_w_mps" in result.extra:
         panels.append(("gusts", "gust [m/s]\n($u_g$ tailwind +, $w_g$ down +)", 1.0))
-    if setup.engine is not None:
+    if setup.engine:
         panels.append(("thrust_N", "thrust $T$ [N]", 1.0))
         panels.append(("throttle_cmd", "throttle command [-]", 1.0))
     return panels
@@ -161,14 +161,14 @@ def plot_time_history(
         trim_values = {**result.trim.as_dict(), "pitch_rate_radps": 0.0}
         # steady flight: the body-normal aero force carries W cos(theta) (cos(alpha) when level)
         trim_values["nz_g"] = float(np.cos(result.trim.theta_rad))
-        if result.setup.engine is not None and result.trim.throttle is not None:
+        if result.setup.engine and result.trim.throttle is not None:
             trim_values["throttle_cmd"] = float(result.trim.throttle)
     styles: dict[str, dict[str, Any]] = {}
     true_label = TRUE_LABEL_WITH_SENSORS if result.setup.sensors else TRUE_LABEL
     for axis, (name, label, factor) in zip(axes, panels, strict=False):
         # inputs are piecewise constant: draw them as steps, not ramps between samples
         step = name in ("elevator_rad", "throttle_cmd") or (
-            name == "thrust_N" and result.setup.engine is None
+            name == "thrust_N" and not result.setup.engine
         )
         if name == "gusts":
             axis.plot(result.time_s, result.extra["gust_u_mps"], color="C4", lw=1.0, label="$u_g$")

@@ -1,7 +1,8 @@
 """A small turbojet: throttle-to-thrust map, spool dynamics and fuel flow (JetCat P160 class).
 
 - Throttle tau in [0, 1] commands thrust linearly between idle and maximum,
-  T_cmd = T_idle + tau (T_max - T_idle).
+  T_cmd = T_idle + tau (T_max - T_idle). Idle and maximum thrust are the aircraft's (its
+  model file's ``[propulsion]`` table), not the engine's: the methods take them as arguments.
 - The spool follows the command as a first-order lag with separate time constants for
   acceleration and deceleration, dT/dt = (T_cmd - T) / tau_up (or tau_down), clipped to a rate
   limit.
@@ -31,16 +32,27 @@ from gffsim.errors import InputError
 __all__ = ["Engine"]
 
 
+def _check_limits(thrust_idle_N: ArrayLike, thrust_max_N: ArrayLike) -> None:
+    idle, most = np.asarray(thrust_idle_N, dtype=float), np.asarray(thrust_max_N, dtype=float)
+    if not np.all((0 <= idle) & (idle < most) & np.isfinite(most)):
+        raise InputError(
+            "the aircraft's thrust limits must satisfy 0 <= thrust_idle_N < thrust_max_N "
+            "for the throttle map"
+        )
+
+
 @dataclass(frozen=True)
 class Engine:
-    """Turbojet model.
+    """Turbojet model: spool dynamics and fuel flow.
+
+    The thrust limits are not the engine's: they are the aircraft's ``thrust_idle_N`` and
+    ``thrust_max_N`` (``[propulsion]`` of its model file), passed to each method, so changing
+    them on the aircraft changes what the engine does.
 
     Attributes
     ----------
     name
         Engine name.
-    thrust_idle_N, thrust_max_N
-        Thrust at throttle 0 and 1 [N].
     spool_up_time_constant_s, spool_down_time_constant_s
         First-order time constants while thrust rises and falls [s].
     thrust_rate_limit_Nps
@@ -52,8 +64,6 @@ class Engine:
     """
 
     name: str
-    thrust_idle_N: float
-    thrust_max_N: float
     spool_up_time_constant_s: float
     spool_down_time_constant_s: float
     thrust_rate_limit_Nps: float
@@ -63,51 +73,79 @@ class Engine:
 
     def __post_init__(self) -> None:
         values = (
-            self.thrust_idle_N,
-            self.thrust_max_N,
             self.spool_up_time_constant_s,
             self.spool_down_time_constant_s,
             self.thrust_rate_limit_Nps,
             self.fuel_flow_idle_kgps,
             self.fuel_flow_max_kgps,
         )
-        if not all(math.isfinite(v) for v in values) or min(values[1:]) <= 0:
+        if not all(math.isfinite(v) for v in values) or min(values) <= 0:
             raise InputError(f"engine {self.name!r}: every figure must be finite and positive")
-        if not 0 <= self.thrust_idle_N < self.thrust_max_N:
-            raise InputError(f"engine {self.name!r}: idle thrust must be below maximum thrust")
 
-    def thrust_command_N(self, throttle: ArrayLike) -> NDArray[np.float64]:
+    def thrust_command_N(
+        self, throttle: ArrayLike, thrust_idle_N: ArrayLike, thrust_max_N: ArrayLike
+    ) -> NDArray[np.float64]:
         """Commanded thrust for a throttle setting, clipped to [0, 1] [N].
+
+        T_cmd = T_idle + tau (T_max - T_idle).
 
         Parameters
         ----------
         throttle
             Throttle [-], 0 idle to 1 maximum.
+        thrust_idle_N, thrust_max_N
+            The aircraft's idle and maximum thrust [N].
         """
         tau = np.minimum(np.maximum(throttle, 0.0), 1.0)  # clip (np.clip is slow on scalars)
-        return self.thrust_idle_N + tau * (self.thrust_max_N - self.thrust_idle_N)
+        return np.asarray(thrust_idle_N + tau * (np.subtract(thrust_max_N, thrust_idle_N)))
 
-    def throttle_for_thrust(self, thrust_N: float) -> float:
+    def throttle_for_thrust(
+        self,
+        thrust_N: float,
+        thrust_idle_N: float | None = None,
+        thrust_max_N: float | None = None,
+    ) -> float:
         """The throttle whose steady thrust is ``thrust_N`` (the inverse map) [-].
 
         Parameters
         ----------
         thrust_N
             Thrust between idle and maximum [N].
+        thrust_idle_N, thrust_max_N
+            The aircraft's idle and maximum thrust [N]. Omitted, they are read from the
+            aircraft this engine belongs to (``aircraft.engine``); prefer
+            :meth:`gffsim.aircraft.Aircraft.throttle_for_thrust`.
 
         Raises
         ------
         InputError
-            If the thrust is outside idle to maximum.
+            If the thrust is outside idle to maximum, or the limits are not ordered, or they
+            are omitted for an engine that belongs to no aircraft.
         """
-        if not self.thrust_idle_N <= thrust_N <= self.thrust_max_N:
+        if thrust_idle_N is None or thrust_max_N is None:
+            owner = self.__dict__.get("_aircraft")  # set by Aircraft: the limits' one owner
+            if owner is None:
+                raise InputError(
+                    f"engine {self.name!r} belongs to no aircraft: pass thrust_idle_N and "
+                    "thrust_max_N"
+                )
+            thrust_idle_N = float(owner.thrust_idle_N)
+            thrust_max_N = float(owner.thrust_max_N)
+        _check_limits(thrust_idle_N, thrust_max_N)
+        if not thrust_idle_N <= thrust_N <= thrust_max_N:
             raise InputError(
                 f"thrust {thrust_N:.1f} N is outside {self.name}'s range "
-                f"{self.thrust_idle_N:g} to {self.thrust_max_N:g} N"
+                f"{thrust_idle_N:g} to {thrust_max_N:g} N"
             )
-        return (thrust_N - self.thrust_idle_N) / (self.thrust_max_N - self.thrust_idle_N)
+        return float((thrust_N - thrust_idle_N) / (thrust_max_N - thrust_idle_N))
 
-    def thrust_rate_Nps(self, thrust_N: ArrayLike, throttle: ArrayLike) -> NDArray[np.float64]:
+    def thrust_rate_Nps(
+        self,
+        thrust_N: ArrayLike,
+        throttle: ArrayLike,
+        thrust_idle_N: ArrayLike,
+        thrust_max_N: ArrayLike,
+    ) -> NDArray[np.float64]:
         """Spool dynamics dT/dt [N/s]: a first-order lag, clipped to the rate limit.
 
         Parameters
@@ -116,23 +154,33 @@ class Engine:
             Current thrust [N].
         throttle
             Throttle command [-].
+        thrust_idle_N, thrust_max_N
+            The aircraft's idle and maximum thrust [N].
         """
-        error = self.thrust_command_N(throttle) - np.asarray(thrust_N, dtype=float)
+        command = self.thrust_command_N(throttle, thrust_idle_N, thrust_max_N)
+        error = command - np.asarray(thrust_N, dtype=float)
         tau = np.where(error >= 0, self.spool_up_time_constant_s, self.spool_down_time_constant_s)
         limit = self.thrust_rate_limit_Nps
         return np.minimum(np.maximum(error / tau, -limit), limit)
 
-    def fuel_flow_kgps(self, thrust_N: ArrayLike) -> NDArray[np.float64]:
+    def fuel_flow_kgps(
+        self, thrust_N: ArrayLike, thrust_idle_N: ArrayLike, thrust_max_N: ArrayLike
+    ) -> NDArray[np.float64]:
         """Fuel flow at a thrust, linear between idle and maximum [kg/s].
 
         Parameters
         ----------
         thrust_N
             Thrust [N].
+        thrust_idle_N, thrust_max_N
+            The aircraft's idle and maximum thrust [N].
         """
-        fraction = (np.asarray(thrust_N, dtype=float) - self.thrust_idle_N) / (
-            self.thrust_max_N - self.thrust_idle_N
+        idle = np.asarray(thrust_idle_N, dtype=float)
+        fraction = (np.asarray(thrust_N, dtype=float) - idle) / (
+            np.asarray(thrust_max_N, dtype=float) - idle
         )
-        return self.fuel_flow_idle_kgps + fraction * (
-            self.fuel_flow_max_kgps - self.fuel_flow_idle_kgps
+        return np.asarray(
+            self.fuel_flow_idle_kgps
+            + fraction * (self.fuel_flow_max_kgps - self.fuel_flow_idle_kgps),
+            dtype=float,
         )

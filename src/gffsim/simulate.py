@@ -189,13 +189,14 @@ class SimulationResult:
             f"gust {g.component} {g.amplitude_mps:g} m/s at {g.start_s:g} s for {g.duration_s:g} s"
             for g in s.gusts
         ]
-        if s.engine is not None:
-            words.append(f"engine {s.engine.name}" + (", burning fuel" if s.burn_fuel else ""))
-        if s.actuator is not None:
+        parts = s.subsystems(self.aircraft)
+        if parts.engine is not None:
+            words.append(f"engine {parts.engine.name}" + (", burning fuel" if s.burn_fuel else ""))
+        if parts.actuator is not None:
             words.append("elevator servo")
-        if s.sensors:
-            words.append(f"{len(s.sensors)} sensors")
-        if s.seed is not None and (s.turbulence is not None or s.sensors):
+        if parts.sensors:
+            words.append(f"{len(parts.sensors)} sensors")
+        if s.seed is not None and (s.turbulence is not None or parts.sensors):
             words.append(f"seed {s.seed}")
         return ", ".join(words)
 
@@ -599,22 +600,21 @@ def simulate(
         raise InputError("the start state's airspeed must be positive")
     if u_base.shape != (len(Input),) or not np.all(np.isfinite(u_base)):
         raise InputError(f"base_inputs must be {len(Input)} finite numbers")
-    if setup.burn_fuel and setup.engine is None:
-        raise InputError("burning fuel needs an engine in the setup")
+    parts = setup.subsystems(aircraft)  # the aircraft's hardware that the setup switches on
     elevator_signal = elevator if elevator is not None else zero()
-    if setup.engine is not None:
+    if parts.engine is not None:
         if thrust is not None:
             raise InputError("with an engine, drive it with throttle_increment, not a thrust input")
         power_signal = throttle_increment if throttle_increment is not None else zero()
-        power_base = setup.engine.throttle_for_thrust(float(u_base[Input.THRUST]))
+        power_base = aircraft.throttle_for_thrust(float(u_base[Input.THRUST]))
     else:
         if throttle_increment is not None:
             raise InputError("throttle_increment needs an engine in the setup")
         power_signal = thrust if thrust is not None else zero()
         power_base = float(u_base[Input.THRUST])
-    if setup.actuator is None:
+    if parts.actuator is None:
         _check_elevator(aircraft, u_base[Input.ELEVATOR], elevator_signal)
-    maneuver = _describe_inputs(elevator_signal, power_signal, engine=setup.engine is not None)
+    maneuver = _describe_inputs(elevator_signal, power_signal, engine=parts.engine is not None)
 
     def commands(time_s: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return (u_base[Input.ELEVATOR] + elevator_signal(time_s), power_base + power_signal(time_s))
@@ -667,8 +667,8 @@ def simulate(
     atol_all = np.concatenate((atol_rigid, np.full(len(z0) - len(State), 1e-10)))
 
     events = _events(aircraft, z0, min_airspeed_mps, ground_altitude_m, wind)
-    if layout.fuel is not None and setup.engine is not None:
-        capacity, fuel = setup.engine.fuel_capacity_kg, layout.fuel
+    if layout.fuel is not None and parts.engine is not None:
+        capacity, fuel = parts.engine.fuel_capacity_kg, layout.fuel
 
         def fuel_left(t: float, z: NDArray[np.float64]) -> float:
             return capacity - z[fuel]
@@ -713,8 +713,8 @@ def simulate(
     signals = signals_at(sample_times)
     states = np.column_stack([signals.pop(name) for name in STATE_NAMES])
     inputs = np.column_stack([signals.pop(name) for name in INPUT_NAMES])
-    streams = np.random.SeedSequence(_child_seed(setup.seed, 1)).spawn(max(len(setup.sensors), 1))
-    for sensor, stream in zip(setup.sensors, streams, strict=False):
+    streams = np.random.SeedSequence(_child_seed(setup.seed, 1)).spawn(max(len(parts.sensors), 1))
+    for sensor, stream in zip(parts.sensors, streams, strict=False):
 
         def seen(time_s: NDArray[np.float64], signal: str = sensor.signal) -> NDArray[np.float64]:
             # in pieces: a fast sensor's grid can be far longer than the output grid
@@ -1053,10 +1053,11 @@ def _fastest_time_constant(
             "inertia and derivatives) gives a time constant of",
         )
     ]
-    if setup.actuator is not None:
-        candidates.append((setup.actuator.time_constant_s, "the servo's time_constant_s is"))
-    if setup.engine is not None:
-        e = setup.engine
+    parts = setup.subsystems(aircraft)
+    if parts.actuator is not None:
+        candidates.append((parts.actuator.time_constant_s, "the servo's time_constant_s is"))
+    if parts.engine is not None:
+        e = parts.engine
         candidates.append((e.spool_up_time_constant_s, "the engine's spool_up_time_constant_s is"))
         candidates.append(
             (e.spool_down_time_constant_s, "the engine's spool_down_time_constant_s is")
@@ -1064,11 +1065,11 @@ def _fastest_time_constant(
     return min(candidates)
 
 
-def _output_columns(setup: FlightTestSetup, layout: VehicleLayout) -> int:
+def _output_columns(setup: FlightTestSetup, layout: VehicleLayout, sensor_count: int) -> int:
     """How many columns the run's table has (see SimulationResult.columns)."""
     count = len(CSV_COLUMNS) + 1  # and nz_g
     count += (layout.elevator is not None) + (layout.thrust is not None)
-    count += 2 * (layout.fuel is not None) + 4 * setup.has_wind + len(setup.sensors)
+    count += 2 * (layout.fuel is not None) + 4 * setup.has_wind + sensor_count
     return count
 
 
@@ -1089,7 +1090,8 @@ def _check_work(
 
     Returns the estimated number of evaluations of the equations of motion.
     """
-    for sensor in setup.sensors:
+    sensors = setup.subsystems(aircraft).sensors
+    for sensor in sensors:
         count = duration_s * sensor.rate_hz + 1
         if count > MAX_SENSOR_SAMPLES:
             raise InputError(
@@ -1143,12 +1145,12 @@ def _check_work(
         )
     # peak memory, estimated
     output_samples = duration_s * rate_hz + 1
-    columns = _output_columns(setup, layout)
-    sensor_samples = sum(duration_s * sensor.rate_hz + 1 for sensor in setup.sensors)
+    columns = _output_columns(setup, layout, len(sensors))
+    sensor_samples = sum(duration_s * sensor.rate_hz + 1 for sensor in sensors)
     memory = (
         8.0 * output_samples * (2 * columns + 2 * len(layout.names) + 4)
         + 8.0 * 4 * sensor_samples
-        + 8.0 * 40 * min(sensor_samples, len(setup.sensors) * _CHUNK_SAMPLES)
+        + 8.0 * 40 * min(sensor_samples, len(sensors) * _CHUNK_SAMPLES)
         + 130.0 * turbulence_samples
         + _BYTES_PER_STEP * evaluations / _EVALUATIONS_PER_STEP
     )

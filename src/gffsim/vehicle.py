@@ -24,9 +24,9 @@ from gffsim.dynamics.longitudinal import (
     longitudinal_derivatives,
     normal_load_factor,
 )
-from gffsim.errors import InputError
+from gffsim.errors import InputError, shown
 from gffsim.propulsion import Engine
-from gffsim.sensors import Sensor
+from gffsim.sensors import DEFAULT_SENSORS, Sensor
 from gffsim.turbulence import DiscreteGust, WindField
 
 __all__ = [
@@ -34,6 +34,7 @@ __all__ = [
     "TURBULENCE_RAMP_RANGE_S",
     "TURBULENCE_RATE_RANGE_HZ",
     "FlightTestSetup",
+    "Subsystems",
     "VehicleLayout",
     "vehicle_rates",
     "vehicle_signals",
@@ -44,16 +45,52 @@ TURBULENCE_RAMP_RANGE_S = (0.0, 600.0)
 TURBULENCE_RATE_RANGE_HZ = (0.1, 1000.0)
 
 
+_SWITCHES = {
+    "engine": "the engine model (the aircraft's, from the [engine] table of its model file)",
+    "actuator": "the elevator servo (the aircraft's, from the [actuator] table of its model file)",
+    "sensors": "the sensors (the aircraft's [sensors.*] tables, or the default suite)",
+}
+
+
 @dataclass(frozen=True)
-class FlightTestSetup:
-    """What to add to the rigid aircraft for a realistic flight test. Everything is optional.
+class Subsystems:
+    """The hardware switched on for one run: the aircraft's own engine, servo and sensors.
+
+    Made by :meth:`FlightTestSetup.subsystems`; the aircraft owns the hardware, the setup only
+    switches it on.
 
     Attributes
     ----------
     engine
-        Spool dynamics and fuel flow; the thrust command becomes a throttle command.
+        The aircraft's engine model, or None when it is off.
     actuator
-        Elevator servo (position limits, rate limit, lag).
+        The aircraft's elevator servo, or None when it is off.
+    sensors
+        The sensors that measure (empty when they are off).
+    """
+
+    engine: Engine | None
+    actuator: Actuator | None
+    sensors: tuple[Sensor, ...]
+
+
+@dataclass(frozen=True)
+class FlightTestSetup:
+    """What to switch on for a realistic flight test, and the test conditions. All optional.
+
+    The hardware itself (engine, servo, sensors) belongs to the aircraft, which reads it from its
+    model file; the setup only says which of it is switched on for the run. To fly different
+    hardware, change the aircraft: ``aircraft.replace(actuator=Actuator(...))``.
+
+    Attributes
+    ----------
+    engine
+        Switch on the aircraft's engine model (spool dynamics and fuel flow); the thrust command
+        becomes a throttle command. The aircraft must have one (``[engine]`` table).
+    actuator
+        Switch on the aircraft's elevator servo (lag and rate limit; the position limits are
+        the aircraft's ``elevator_min_rad`` and ``elevator_max_rad``). The aircraft must have
+        one (``[actuator]`` table).
     burn_fuel
         Reduce the mass as fuel burns (needs ``engine``).
     turbulence
@@ -61,7 +98,9 @@ class FlightTestSetup:
     gusts
         Discrete 1-cosine gusts.
     sensors
-        Sensors whose measured signals are added to the output.
+        Switch on the sensors: the aircraft's own (``[sensors.*]`` tables of its model file),
+        or :data:`gffsim.sensors.DEFAULT_SENSORS` when it has none. Their measured signals are
+        added to the output.
     seed
         Seed of the random turbulence and sensor noise (None: a fresh random seed).
     turbulence_rate_hz
@@ -76,19 +115,41 @@ class FlightTestSetup:
         nothing by itself, short enough for the turbulence to be fully on early in a run.
         From ``turbulence_ramp_s`` on, the turbulence equals the unramped field of the same
         seed exactly. Discrete gusts are not ramped: each has its own start time.
+
+    Raises
+    ------
+    InputError
+        For a switch that is not True or False (an engine, servo or sensor object: those belong
+        to the aircraft), or a turbulence rate or ramp outside its range.
     """
 
-    engine: Engine | None = None
-    actuator: Actuator | None = None
+    engine: bool = False
+    actuator: bool = False
     burn_fuel: bool = False
     turbulence: str | None = None
     gusts: tuple[DiscreteGust, ...] = ()
-    sensors: tuple[Sensor, ...] = ()
+    sensors: bool = False
     seed: int | None = None
     turbulence_rate_hz: float = 20.0
     turbulence_ramp_s: float = DEFAULT_TURBULENCE_RAMP_S
 
     def __post_init__(self) -> None:
+        for name, what in (*_SWITCHES.items(), ("burn_fuel", "fuel burn")):
+            value = getattr(self, name)
+            if not isinstance(value, bool | np.bool_):
+                hint = (
+                    f"; {what} comes from the aircraft: to fly other hardware, use "
+                    f"aircraft.replace({name}=...)"
+                    if name in _SWITCHES
+                    else ""
+                )
+                raise InputError(
+                    f"FlightTestSetup: {name} switches {what} on or off and takes True or "
+                    f"False, not {type(value).__name__}{hint}"
+                )
+            object.__setattr__(self, name, bool(value))
+        if self.burn_fuel and not self.engine:
+            raise InputError("FlightTestSetup: burn_fuel needs engine=True")
         low, high = TURBULENCE_RATE_RANGE_HZ
         rate = self.turbulence_rate_hz
         if not (math.isfinite(rate) and low <= rate <= high):
@@ -103,6 +164,48 @@ class FlightTestSetup:
     def has_wind(self) -> bool:
         """True when turbulence or a gust is switched on."""
         return self.turbulence is not None or bool(self.gusts)
+
+    def subsystems(self, aircraft: Aircraft) -> Subsystems:
+        """The aircraft's hardware that this setup switches on.
+
+        Parameters
+        ----------
+        aircraft
+            The aircraft flown; it owns the engine, servo and sensors.
+
+        Returns
+        -------
+        Subsystems
+            Its engine and servo (None where switched off) and the sensors that measure.
+
+        Raises
+        ------
+        InputError
+            If the setup switches on an engine or servo the aircraft does not have, or an
+            engine on an aircraft whose idle thrust is not below its maximum thrust.
+        """
+        name = shown(str(aircraft.name))
+        if self.engine and aircraft.engine is None:
+            raise InputError(f"engine: aircraft '{name}' has no engine model ([engine] table)")
+        if self.actuator and aircraft.actuator is None:
+            raise InputError(
+                f"actuator: aircraft '{name}' has no elevator servo model ([actuator] table)"
+            )
+        if self.engine and not np.all(
+            np.asarray(aircraft.thrust_idle_N) < np.asarray(aircraft.thrust_max_N)
+        ):
+            raise InputError(
+                f"engine: aircraft '{name}' has thrust_idle_N at or above thrust_max_N; the "
+                "throttle maps idle to maximum thrust"
+            )
+        sensors: tuple[Sensor, ...] = ()
+        if self.sensors:
+            sensors = tuple(aircraft.sensors) or DEFAULT_SENSORS
+        return Subsystems(
+            engine=aircraft.engine if self.engine else None,
+            actuator=aircraft.actuator if self.actuator else None,
+            sensors=sensors,
+        )
 
 
 @dataclass(frozen=True)
@@ -138,9 +241,9 @@ class VehicleLayout:
         names = list(STATE_NAMES)
         index: dict[str, int | None] = {"elevator": None, "thrust": None, "fuel": None}
         for key, present, name in (
-            ("elevator", setup.actuator is not None, "elevator_rad"),
-            ("thrust", setup.engine is not None, "thrust_N"),
-            ("fuel", setup.burn_fuel and setup.engine is not None, "fuel_burned_kg"),
+            ("elevator", setup.actuator, "elevator_rad"),
+            ("thrust", setup.engine, "thrust_N"),
+            ("fuel", setup.burn_fuel and setup.engine, "fuel_burned_kg"),
         ):
             if present:
                 index[key] = len(names)
@@ -198,7 +301,11 @@ def vehicle_rates(
 
         return rigid
 
-    engine, actuator = setup.engine, setup.actuator
+    parts = setup.subsystems(aircraft)
+    engine, actuator = parts.engine, parts.actuator
+    # the aircraft owns the limits; its engine and servo read them from it
+    idle_N, max_N = aircraft.thrust_idle_N, aircraft.thrust_max_N
+    low_rad, high_rad = aircraft.elevator_min_rad, aircraft.elevator_max_rad
     rigid_count = len(STATE_NAMES)
 
     def composed(t: float, z: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -216,11 +323,15 @@ def vehicle_rates(
             mass_kg=mass,
         )
         if layout.elevator is not None and actuator is not None:
-            rates[layout.elevator] = actuator.rate_radps(z[layout.elevator], elevator_command_rad)
+            rates[layout.elevator] = actuator.rate_radps(
+                z[layout.elevator], elevator_command_rad, low_rad, high_rad
+            )
         if layout.thrust is not None and engine is not None:
-            rates[layout.thrust] = engine.thrust_rate_Nps(z[layout.thrust], thrust_command)
+            rates[layout.thrust] = engine.thrust_rate_Nps(
+                z[layout.thrust], thrust_command, idle_N, max_N
+            )
             if layout.fuel is not None:
-                rates[layout.fuel] = engine.fuel_flow_kgps(z[layout.thrust])
+                rates[layout.fuel] = engine.fuel_flow_kgps(z[layout.thrust], idle_N, max_N)
         return rates
 
     return composed

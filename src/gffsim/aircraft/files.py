@@ -428,9 +428,7 @@ class AircraftFile(_Section):
             return None
         e = self.engine
         return Engine(
-            name=e.name,
-            thrust_idle_N=self.propulsion.thrust_idle_N,
-            thrust_max_N=self.propulsion.thrust_max_N,
+            name=e.name,  # its thrust limits are the aircraft's ([propulsion])
             spool_up_time_constant_s=e.spool_up_time_constant_s,
             spool_down_time_constant_s=e.spool_down_time_constant_s,
             thrust_rate_limit_Nps=e.thrust_rate_limit_Nps,
@@ -445,9 +443,7 @@ class AircraftFile(_Section):
         return Actuator(
             time_constant_s=self.actuator.time_constant_s,
             rate_limit_radps=math.radians(self.actuator.rate_limit_degps),
-            min_rad=math.radians(self.controls.elevator_min_deg),
-            max_rad=math.radians(self.controls.elevator_max_deg),
-        )
+        )  # its position limits are the aircraft's ([controls])
 
 
 def fields_markdown() -> str:

@@ -6,12 +6,15 @@ see :func:`stack_aircraft`); the equations of motion broadcast over them.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+from gffsim.errors import InputError, shown
 
 if TYPE_CHECKING:  # annotations only: the core imports no more than it uses
     from gffsim.actuators import Actuator
@@ -76,14 +79,15 @@ class Aircraft:
     aero
         Aerodynamic derivatives.
     thrust_max_N
-        Maximum thrust [N].
+        Maximum thrust [N]; the engine model, if any, reads it from here (throttle 1).
     thrust_idle_N
-        Idle thrust [N].
+        Idle thrust [N]; the engine model, if any, reads it from here (throttle 0).
     thrust_offset_z_m
         Thrust line offset Z_E along body z (positive down) from the centre of gravity [m];
         thrust F_T along body x then gives a pitching moment F_T * Z_E (eq 12).
     elevator_min_rad, elevator_max_rad
-        Elevator deflection limits [rad], positive trailing-edge down.
+        Elevator deflection limits [rad], positive trailing-edge down; the servo model, if
+        any, reads them from here.
     alpha_min_rad, alpha_max_rad
         Range of alpha over which the aerodynamic model is valid [rad].
     description
@@ -97,11 +101,15 @@ class Aircraft:
         Cruise altitude of a full-scale design [m] (``[similarity] cruise_altitude_m`` of its
         model file); None when the file gives none, as for a subscale model.
     engine
-        Engine spool and fuel model, or None (thrust then acts as commanded).
+        Engine spool and fuel model, or None. The aircraft owns it; a run uses it when its
+        :class:`~gffsim.vehicle.FlightTestSetup` switches it on (otherwise thrust acts as
+        commanded).
     actuator
-        Elevator servo model, or None (the elevator then moves as commanded).
+        Elevator servo model (lag and rate limit), or None. Used when the setup switches it
+        on (otherwise the elevator moves as commanded).
     sensors
-        The aircraft's sensors; empty for the default suite.
+        The aircraft's sensors, used when the setup switches sensors on; empty for the
+        default suite.
     sources
         Where each value comes from, keyed by model-file field (``"mass.mass_kg"``).
     """
@@ -128,6 +136,14 @@ class Aircraft:
     actuator: Actuator | None = None
     sensors: tuple[Sensor, ...] = ()
     sources: Mapping[str, str] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.engine is not None:
+            # the engine reads the thrust limits from the aircraft it belongs to (a reference
+            # to this aircraft, not a copy of its limits): a per-aircraft copy of the engine
+            installed = copy.copy(self.engine)
+            object.__setattr__(installed, "_aircraft", self)
+            object.__setattr__(self, "engine", installed)
 
     @property
     def aspect_ratio(self) -> float:
@@ -162,6 +178,36 @@ class Aircraft:
             own_changes["aero"] = dataclasses.replace(self.aero, **aero_changes)
         return dataclasses.replace(self, **own_changes)
 
+    def throttle_for_thrust(self, thrust_N: float) -> float:
+        """The throttle of the aircraft's engine whose steady thrust is ``thrust_N`` [-].
+
+        The inverse of T = T_idle + tau (T_max - T_idle), with this aircraft's thrust limits.
+
+        Parameters
+        ----------
+        thrust_N
+            Thrust between :attr:`thrust_idle_N` and :attr:`thrust_max_N` [N].
+
+        Returns
+        -------
+        float
+            Throttle, 0 (idle) to 1 (maximum).
+
+        Raises
+        ------
+        InputError
+            If the aircraft has no engine model, or the thrust is outside its limits.
+        """
+        if self.engine is None:
+            raise InputError(f"aircraft '{shown(self.name)}' has no engine model, so no throttle")
+        return self.engine.throttle_for_thrust(
+            thrust_N, float(self.thrust_idle_N), float(self.thrust_max_N)
+        )
+
+
+# hardware a batch shares: stack_aircraft refuses aircraft whose hardware differs
+_SHARED_SUBSYSTEMS = ("engine", "actuator", "sensors")
+
 
 def _stack_numeric(objects: Sequence[Any]) -> dict[str, Any]:
     first = objects[0]
@@ -180,11 +226,27 @@ def _stack_numeric(objects: Sequence[Any]) -> dict[str, Any]:
     return stacked
 
 
+def _check_shared(aircraft: Sequence[Aircraft]) -> None:
+    """Refuse to stack aircraft whose engine, servo or sensors differ (a batch has one of each)."""
+    first = aircraft[0]
+    for name in _SHARED_SUBSYSTEMS:
+        reference = getattr(first, name)
+        for k, other in enumerate(aircraft[1:], start=1):
+            if getattr(other, name) != reference:
+                raise InputError(
+                    f"stack_aircraft: {name} of aircraft {k} ('{shown(other.name)}') differs "
+                    f"from that of aircraft 0 ('{shown(first.name)}'); a batch shares one "
+                    f"{name}, so stack aircraft with the same {name} (or none)"
+                )
+
+
 def stack_aircraft(aircraft: Sequence[Aircraft]) -> Aircraft:
     """Combine aircraft into one whose numeric fields are arrays of shape ``(len(aircraft),)``.
 
     The result evaluates all of them at once in the equations of motion: pass states of shape
-    ``(len(aircraft), 6)``. Text fields are taken from the first aircraft.
+    ``(len(aircraft), 6)``. Text fields are taken from the first aircraft. The engine, servo
+    and sensors must be the same for every aircraft (or absent from all): the batch keeps them,
+    shared; the thrust and elevator limits they use are the stacked aircraft's, one per row.
 
     Parameters
     ----------
@@ -195,7 +257,14 @@ def stack_aircraft(aircraft: Sequence[Aircraft]) -> Aircraft:
     -------
     Aircraft
         A batch aircraft; its fields are arrays rather than floats.
+
+    Raises
+    ------
+    InputError
+        If the aircraft's engines, servos or sensors differ, naming the field and the first
+        aircraft that differs.
     """
     if not aircraft:
         raise ValueError("stack_aircraft needs at least one aircraft")
+    _check_shared(list(aircraft))
     return Aircraft(**_stack_numeric(list(aircraft)))
