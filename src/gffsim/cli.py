@@ -836,8 +836,11 @@ def _flight_test_setup(
     sensors: bool,
     seed: int | None,
 ) -> FlightTestSetup:
-    """The simulation add-ons the options switch on; none of them gives the rigid aircraft."""
-    from gffsim.sensors import DEFAULT_SENSORS
+    """The simulation add-ons the options switch on; none of them gives the rigid aircraft.
+
+    The engine, servo and sensors are the aircraft's (from its model file): the options only
+    switch them on.
+    """
     from gffsim.vehicle import DEFAULT_TURBULENCE_RAMP_S, FlightTestSetup
 
     name = shown(aircraft.name)
@@ -848,12 +851,12 @@ def _flight_test_setup(
     if burn_fuel and not engine:
         raise InputError("--burn-fuel needs --engine")
     return FlightTestSetup(
-        engine=aircraft.engine if engine else None,
-        actuator=aircraft.actuator if actuator else None,
+        engine=engine,
+        actuator=actuator,
         burn_fuel=burn_fuel,
         turbulence=turbulence,
         gusts=gusts,
-        sensors=(aircraft.sensors or DEFAULT_SENSORS) if sensors else (),
+        sensors=sensors,
         seed=seed,
         turbulence_ramp_s=(
             DEFAULT_TURBULENCE_RAMP_S if turbulence_ramp_s is None else turbulence_ramp_s
