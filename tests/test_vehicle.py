@@ -52,3 +52,46 @@ def test_load_factor_in_level_trim_is_cos_alpha(gff14, trim_40mps):
     run = simulate(gff14, trim_40mps, 3.0, elevator=step(math.radians(-0.5), 0.5))
     assert run.extra["nz_g"][0] == pytest.approx(math.cos(trim_40mps.alpha_rad), rel=1e-12)
     assert run.extra["nz_g"].max() > 1.2  # a pull-up loads the aircraft
+
+
+def test_the_setup_switches_the_aircraft_hardware_on_and_refuses_hardware_of_its_own(gff14):
+    from gffsim.errors import InputError
+    from gffsim.sensors import DEFAULT_SENSORS
+
+    for keyword, value in (
+        ("engine", gff14.engine),
+        ("actuator", gff14.actuator),
+        ("sensors", DEFAULT_SENSORS),
+    ):
+        with pytest.raises(InputError, match=rf"^FlightTestSetup: {keyword} switches .* True or"):
+            FlightTestSetup(**{keyword: value})
+        with pytest.raises(InputError, match=rf"aircraft\.replace\({keyword}=\.\.\.\)"):
+            FlightTestSetup(**{keyword: value})
+    with pytest.raises(InputError, match="burn_fuel needs engine=True"):
+        FlightTestSetup(burn_fuel=True)
+    everything = FlightTestSetup(engine=True, actuator=True, sensors=True)
+    parts = everything.subsystems(gff14)
+    assert parts.engine == gff14.engine and parts.actuator is gff14.actuator
+    # gff14's model file has no [sensors.*] tables: the default suite measures
+    assert gff14.sensors == () and parts.sensors == DEFAULT_SENSORS
+    own = gff14.replace(sensors=DEFAULT_SENSORS[:1])
+    assert everything.subsystems(own).sensors == DEFAULT_SENSORS[:1]
+    assert FlightTestSetup().subsystems(gff14) == type(parts)(None, None, ())
+    with pytest.raises(InputError, match=r"^engine: aircraft 'bare' has no engine model"):
+        FlightTestSetup(engine=True).subsystems(gff14.replace(name="bare", engine=None))
+    with pytest.raises(InputError, match=r"^actuator: aircraft 'bare' has no elevator servo"):
+        FlightTestSetup(actuator=True).subsystems(gff14.replace(name="bare", actuator=None))
+
+
+def test_the_engine_flown_is_the_aircraft_own(gff14, trim_40mps):
+    # a slower spool on the aircraft (tau_up 2.4 s, not the file's 1.2 s) is the one that flies:
+    # T(t) = 160 - (160 - T0) exp(-(t - 1) / 2.4) after a full-throttle step at 1 s, by hand
+    import dataclasses
+
+    slow = gff14.replace(engine=dataclasses.replace(gff14.engine, spool_up_time_constant_s=2.4))
+    run = simulate(
+        slow, trim_40mps, 4.0, throttle_increment=step(1.0, 1.0), setup=FlightTestSetup(engine=True)
+    )
+    t, t0 = run.time_s, trim_40mps.thrust_N
+    expected = np.where(t < 1.0, t0, 160.0 - (160.0 - t0) * np.exp(-(t - 1.0) / 2.4))
+    np.testing.assert_allclose(run.thrust_N, expected, atol=1e-6)

@@ -41,3 +41,38 @@ def test_stack_aircraft_refuses_an_optional_figure_given_for_only_some(gff14):
         stack_aircraft([gff14, gff14.replace(cruise_altitude_m=9000.0)])
     batch = stack_aircraft([gff14, gff14])
     assert batch.cruise_altitude_m is None and batch.scale.tolist() == [0.14, 0.14]
+
+
+def test_stack_aircraft_refuses_aircraft_whose_engine_servo_or_sensors_differ(gff14):
+    from gffsim.errors import InputError
+    from gffsim.sensors import DEFAULT_SENSORS
+
+    slow_spool = dataclasses.replace(gff14.engine, spool_up_time_constant_s=2.4)
+    slow_servo = dataclasses.replace(gff14.actuator, time_constant_s=0.1)
+    for field, other in (
+        ("engine", gff14.replace(name="slow spool", engine=slow_spool)),
+        ("engine", gff14.replace(name="no engine", engine=None)),
+        ("actuator", gff14.replace(name="slow servo", actuator=slow_servo)),
+        ("sensors", gff14.replace(name="instrumented", sensors=DEFAULT_SENSORS[:2])),
+    ):
+        with pytest.raises(InputError, match=rf"^stack_aircraft: {field} of aircraft 2 "):
+            stack_aircraft([gff14, gff14.replace(mass_kg=21.0), other])
+        message = ""
+        try:
+            stack_aircraft([gff14, gff14, other])
+        except InputError as error:
+            message = str(error)
+        assert f"'{other.name}'" in message and "'gff14'" in message and "\n" not in message
+
+
+def test_stack_aircraft_keeps_the_hardware_when_every_aircraft_has_the_same(gff14):
+    from gffsim.sensors import DEFAULT_SENSORS
+
+    fitted = gff14.replace(sensors=DEFAULT_SENSORS[:3])
+    batch = stack_aircraft([fitted, fitted.replace(mass_kg=22.0, thrust_max_N=200.0)])
+    assert batch.engine == gff14.engine and batch.actuator == gff14.actuator
+    assert batch.sensors == DEFAULT_SENSORS[:3]
+    # the limits stay the aircraft's, one per row
+    np.testing.assert_array_equal(batch.thrust_max_N, [160.0, 200.0])
+    bare = stack_aircraft([gff14.replace(engine=None, actuator=None)] * 2)
+    assert bare.engine is None and bare.actuator is None and bare.sensors == ()
