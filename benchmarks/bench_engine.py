@@ -160,24 +160,31 @@ class JSBSimBaseline:
         }
         self.trimmed, self.manoeuvre = trimmed, manoeuvre
         self.times: dict[str, list[float]] = {name: [] for name in self.CONFIGURATIONS}
+        self.cpu_times: dict[str, list[float]] = {name: [] for name in self.CONFIGURATIONS}
         for name in self.CONFIGURATIONS:
             self.flight_s(name)  # warm up
             self.times[name].clear()
+            self.cpu_times[name].clear()
 
     def close(self) -> None:
         self._folder.__exit__(None, None, None)
 
     def flight_s(self, name: str) -> float:
         """Fly once with the named integrators; the wall time [s] (also kept in ``times``)."""
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         self.flights[name].fly(self.trimmed, DURATION_S, self.manoeuvre, record=False)
         elapsed = time.perf_counter() - start
         self.times[name].append(elapsed)
+        self.cpu_times[name].append(time.process_time() - cpu)
         return elapsed
 
     def rate(self, name: str) -> float:
         """Aircraft-s/s of the named configuration: the median of every flight so far."""
         return DURATION_S / statistics.median(self.times[name])
+
+    def cpu_rate(self, name: str) -> float:
+        """Aircraft-s/s by the process's CPU time (less sensitive to other work on the machine)."""
+        return DURATION_S / statistics.median(self.cpu_times[name])
 
     def fastest(self) -> str:
         return max(self.CONFIGURATIONS, key=self.rate)
@@ -429,7 +436,7 @@ def memory(count: int, chunk: int) -> dict[str, Any]:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def memory_cli(count: int) -> dict[str, Any]:
+def memory_cli(count: int, chunk: int) -> dict[str, Any]:
     """Peak memory of ``gffsim montecarlo`` with ``count`` runs (its child's maxrss)."""
     script = shutil.which("gffsim", path=str(Path(sys.executable).parent)) or "gffsim"
     with tempfile.TemporaryDirectory(prefix="gffsim-bench-mc-") as folder:
@@ -437,12 +444,26 @@ def memory_cli(count: int) -> dict[str, Any]:
         command = [
             script,
             "montecarlo",
+            "--airspeed",
+            str(AIRSPEED_MPS),
+            "--altitude",
+            str(ALTITUDE_M),
+            "--duration",
+            str(DURATION_S),
+            "--maneuver",
+            "doublet",
+            "--turbulence",
+            "moderate",
             "--runs",
             str(count),
-            "--disperse",
-            "Cm_q_per_rad=normal:-1.56:0.3",
-            "--disperse",
-            "mass_kg=uniform:19:21",
+            "--chunk-size",
+            str(chunk),
+            "--no-plots",
+            *(
+                word
+                for name, (kind, a, b) in DISPERSIONS.items()
+                for word in ("--disperse", f"{name}={kind}:{a!r}:{b!r}")
+            ),
             "--out",
             str(out),
         ]
@@ -454,7 +475,13 @@ def memory_cli(count: int) -> dict[str, Any]:
             "'peak_bytes': resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024}))"
         )
         done = subprocess.run([sys.executable, "-c", wrapper], capture_output=True, text=True)
-        return json.loads(done.stdout.strip().splitlines()[-1])
+        found = json.loads(done.stdout.strip().splitlines()[-1])
+        found["rows"] = 0
+        if found["rc"] == 0:
+            import pyarrow.parquet
+
+            found["rows"] = pyarrow.parquet.read_metadata(out / "summary.parquet").num_rows
+        return found
 
 
 # ---------------------------------------------------------------------------------------------
@@ -661,7 +688,9 @@ def main(argv: list[str] | None = None) -> None:
             )
         )
         if args.montecarlo_cli:
-            cli = memory_cli(args.memory_aircraft)
+            cli = memory_cli(args.memory_aircraft, args.chunk)
+            if cli["rc"] == 0 and cli["rows"] != args.memory_aircraft:
+                print(f"gffsim montecarlo wrote {cli['rows']} rows, not {args.memory_aircraft}")
             if cli["rc"] == 0:
                 rows.append(
                     Row(
@@ -680,7 +709,7 @@ def main(argv: list[str] | None = None) -> None:
             Row(
                 f"JSBSim 20 s doublet, 1 ms, serial ({name} integrators)",
                 f"{baseline.rate(name):,.0f} ac-s/s",
-                f"median of {len(baseline.times[name])} flights",
+                f"{len(baseline.times[name])} flights; by CPU time {baseline.cpu_rate(name):,.0f}",
             )
             for name in baseline.CONFIGURATIONS
         ]
