@@ -47,7 +47,7 @@ from gffsim.cli import (
     load_aircraft,
 )
 from gffsim.cli_common import FiniteFloat, OutputPlan
-from gffsim.errors import InputError, shown
+from gffsim.errors import InputError, NoSolutionError, shown
 from gffsim.fileio import atomic_path, atomic_text_writer, check_name_length, read_text_input
 from gffsim.montecarlo import (
     DEFAULT_CHUNK_SIZE,
@@ -78,6 +78,7 @@ FORMAT = "gffsim montecarlo 1"  # the layout of run.json and the chunk files
 MAX_WORKERS = 256
 MAX_COVARIANCE_BYTES = 1024**2  # a covariance file of 64 parameters is about 100 kB
 STEP_S = 0.01  # the batched engine's fixed RK4 step [s]: alpha within 1e-6 rad on a doublet
+CONNECT_TIMEOUT = "10s"  # to reach an existing scheduler
 SCALE_HINT = "pip install 'gffsim[scale]'"
 
 
@@ -311,18 +312,24 @@ def _fly_chunks(
 
     if scheduler is not None:
         try:
-            client = distributed.Client(scheduler, timeout="10s")
+            client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT)
         except (OSError, TimeoutError, ValueError) as error:
             raise InputError(f"--scheduler {shown(scheduler)}: cannot connect ({error})") from None
         cluster = None
     else:
-        cluster = distributed.LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
+        try:
+            cluster = distributed.LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
+        except (OSError, RuntimeError, TimeoutError) as error:
+            raise NoSolutionError(
+                f"--workers {workers}: the local Dask cluster did not start ({error}); from a "
+                "script, start it under `if __name__ == '__main__':`"
+            ) from None
         client = distributed.Client(cluster)
     try:
         shared = client.scatter(plan, broadcast=True)
@@ -494,6 +501,13 @@ def _elevator_amplitude() -> Callable[[Any], Any]:
     help="Runs per chunk: one call of the batched engine, one file in chunks/.",
 )
 @click.option(
+    "--plots/--no-plots",
+    "plots",
+    default=True,
+    show_default=True,
+    help="Draw the figures in DIR/plots (histograms, exceedance, fan chart).",
+)
+@click.option(
     "--resume",
     is_flag=True,
     help="Complete an interrupted run in --out: fly only its missing chunks (the options must "
@@ -522,6 +536,7 @@ def montecarlo(
     workers: int | None,
     scheduler: str | None,
     chunk_size: int,
+    plots: bool,
     resume: bool,
 ) -> None:
     """Fly many runs from trim with dispersed parameters and start conditions.
@@ -610,7 +625,8 @@ def montecarlo(
     summary_out = plan_out.file("--out", folder / SUMMARY_FILE)
     history_out = plan_out.file("--out", folder / HISTORY_FILE) if histories else None
     figures: dict[str, Path] = {}
-    for name in ("histograms", "exceedance", *(("fan",) if histories else ())):
+    names = ("histograms", "exceedance", *(("fan",) if histories else ())) if plots else ()
+    for name in names:
         target = plan_out.figure("--out", folder / PLOTS / f"{name}.png")
         if target is not None:
             figures[name] = target
@@ -665,14 +681,16 @@ def montecarlo(
             _write_parquet(history_table, staged(history_out))
         columns = _numpy_columns(summary)
         title = f"{shown(model.name)}, {runs:,} runs at {airspeed_mps:g} m/s, {altitude_m:g} m"
-        plot_histograms(columns, path=staged(figures["histograms"]), title=title)
-        plot_exceedance(
-            columns,
-            alpha_limits_rad=(model.alpha_min_rad, model.alpha_max_rad),
-            ground_altitude_m=0.0,
-            path=staged(figures["exceedance"]),
-            title=title,
-        )
+        if "histograms" in figures:
+            plot_histograms(columns, path=staged(figures["histograms"]), title=title)
+        if "exceedance" in figures:
+            plot_exceedance(
+                columns,
+                alpha_limits_rad=(model.alpha_min_rad, model.alpha_max_rad),
+                ground_altitude_m=0.0,
+                path=staged(figures["exceedance"]),
+                title=title,
+            )
         if history_table is not None and "fan" in figures:
             plot_fan(_numpy_columns(history_table), path=staged(figures["fan"]), title=title)
     elapsed = time.monotonic() - started
