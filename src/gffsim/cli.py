@@ -262,6 +262,11 @@ def _working(what: str) -> Iterator[None]:
 # imported when its command runs or its own help is asked for.
 _LAZY_COMMANDS: dict[str, tuple[str, str, str]] = {
     "aircraft": ("gffsim.cli_aircraft", "aircraft", "The built-in aircraft and their model files."),
+    "montecarlo": (
+        "gffsim.cli_montecarlo",
+        "montecarlo",
+        "Many dispersed runs: summary.parquet, plots, Dask.",
+    ),
     "scale": (
         "gffsim.cli_scale",
         "scale",
