@@ -2,7 +2,8 @@
 
 Run on demand (never in CI timing assertions):
 
-    python benchmarks/jsbsim_model.py [--step-s 0.001] [--integrators default|ab4]
+    python benchmarks/jsbsim_model.py [--step-s 0.001] [--integrators ab4|default]
+                                      [--timing split|lead|late]
 
 It writes a JSBSim aircraft file (to a temporary folder, at run time) whose longitudinal model is
 gffsim's, COB-2021-1010 eqs 9-19:
@@ -21,17 +22,41 @@ gives none) and play no part in symmetric flight.
 
 gffsim's equations are flat-Earth with constant gravity g0 = 9.80665 m/s^2 and no Earth rotation.
 JSBSim's Earth is a rotating WGS84 ellipsoid with J2 gravity; the aircraft file therefore defines
-its own planet: a sphere of 10^9 m radius that does not rotate, with GM = g0 (R + h_trim)^2, so
-gravity at the trim altitude is g0 and the curvature terms (V^2 / R, 2 h / R) are below 1e-6 of g.
-Both use the U.S. Standard Atmosphere 1976 at geometric altitude (JSBSim in imperial units).
+its own planet: a sphere of 10^10 m radius that does not rotate, with GM = g0 (R + h_trim)^2, so
+gravity at the trim altitude is g0 and the curvature terms (V^2 / R, 2 h / R) are below 1e-9 of g.
+(At 10^9 m the curvature leaves 7e-8 rad in alpha after 20 s; at 10^11 m the double-precision
+position, 2e-5 m, leaves 1e-7 rad.)
+Both use the U.S. Standard Atmosphere 1976 at geometric altitude; JSBSim's rounded constants
+(2116.228 psf, 28.9645 g/mol) put its density 8e-6 above gffsim's, so its sea-level pressure is
+set to give gffsim's density at the start altitude (3e-8 apart 100 m away). The curvature of the
+big sphere still turns the local vertical by distance / R: 8e-8 rad over the 800 m of the flight,
+which shows in theta (not in alpha, measured from the velocity).
 
-The script trims with gffsim (``gffsim.trim``), starts JSBSim from the same state and inputs,
-flies the 20 s elevator doublet (+1 deg from 1 s, half-period 0.5 s) at a fixed step and prints
-the largest difference in alpha from ``gffsim.simulate`` at rtol 1e-12.
+The script trims with gffsim (``gffsim.trim``), starts JSBSim from the same state and inputs
+(JSBSim's accelerations there are below 1e-13 m/s^2), flies the 20 s elevator doublet (+1 deg
+from 1 s, half-period 0.5 s) at a fixed step and prints the largest difference in alpha from
+``gffsim.simulate`` at rtol 1e-12.
 
-JSBSim's default integrators are first-order for the rotational rates (rectangular Euler) and
-second order for the translational rates (Adams-Bashforth 2); ``--integrators ab4`` selects
-Adams-Bashforth 4 for the rates and Adams-Bashforth 3 for the positions and attitude.
+Measured here at 1 ms (JSBSim 1.3.3), max |alpha_JSBSim - alpha_gffsim| over the 20 s:
+
+====================  ===========  ==========  ==========
+integrators           inputs late  lead        split
+====================  ===========  ==========  ==========
+default (Euler, AB2)  2.2e-4 rad   7.7e-5 rad  1.5e-4 rad
+ab4 (AB4, AB3)        7.6e-5 rad   7.6e-5 rad  1.3e-7 rad
+====================  ===========  ==========  ==========
+
+The differences are JSBSim's integration, not the models: they halve with the step, or quarter
+for ab4/split (at 0.5 ms: 3.8e-5 rad for default/lead, 3.2e-8 rad for ab4/split); after 5 s,
+away from the doublet's steps, ab4/split leaves 7e-9 rad at either step.
+
+JSBSim's default integrators are first order for the rotational rates (rectangular Euler) and
+second order for the translational rates (Adams-Bashforth 2); ``ab4`` selects Adams-Bashforth 4
+for the rates and 3 for the positions and attitude. An input set before a
+JSBSim frame acts one step late (``late``); set one step early (``lead``) it is on time for
+Euler, but an Adams-Bashforth integrator treats a step of the input as if it came half a step
+early; ``split`` (the mean of the two) puts it on time, to first order, for every Adams-Bashforth
+order (:func:`frame_inputs`).
 """
 
 from __future__ import annotations
@@ -70,7 +95,7 @@ JSBSIM_AIR_MOLAR_MASS = 28.9645e-3
 # JSBSim turns an empty weight in lbs into a mass in slugs with this constant (FGJSBBase.h)
 JSBSIM_SLUG_TO_LB = 32.174049
 
-PLANET_RADIUS_M = 1.0e9  # large enough that the flat-Earth terms are below 1e-6 g
+PLANET_RADIUS_M = 1.0e10  # flat enough (curvature below 1e-8 rad in alpha), yet 2e-6 m resolution
 MODEL_NAME = "gffsim_longitudinal"
 
 # JSBSim integrator codes (FGPropagate::eIntegrateType)
