@@ -366,7 +366,10 @@ def test_trim_batch_not_converged_when_the_tolerance_cannot_be_met(gff14, monkey
     with pytest.raises(TrimError) as caught:
         trim(gff14, 40.0, 100.0)
     assert caught.value.reason == "not_converged"
-    assert str(caught.value).startswith(result.message[1] + " (")
+    # the same words; the residual itself is rounding (1e-16), so not the same digits
+    words = r"trim did not converge at 40 m/s, 100 m: largest residual \S+ exceeds -1"
+    assert re.fullmatch(words, result.message[1])
+    assert re.fullmatch(words + r" \(.+\)", str(caught.value))
     assert result.value[1] == pytest.approx(np.max(np.abs(result.residuals[1])), rel=0)
 
 

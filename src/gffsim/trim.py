@@ -23,7 +23,7 @@ nothing for an aircraft that cannot trim: each gets the reason and message its
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -328,20 +328,17 @@ def _limit_checks(
 
 def _limit_error(reason: str, airspeed: float, value: float, limit: float) -> TrimError:
     """The error of a trim that needs more than the aircraft has (a reason of _limit_checks)."""
-    needs = {
-        "thrust_above_max": f"thrust = {value:.1f} N, above the maximum {limit:g} N",
-        "thrust_below_idle": f"thrust = {value:.1f} N, below idle {limit:g} N",
-        "elevator_above_max": (
+    if reason.startswith("thrust"):
+        side = "above the maximum" if reason == "thrust_above_max" else "below idle"
+        needs = f"thrust = {value:.1f} N, {side} {limit:g} N"
+    elif reason.startswith("elevator"):
+        needs = (
             f"elevator = {np.degrees(value):+.2f} deg, beyond the limit "
             f"{np.degrees(limit):+.2f} deg"
-        ),
-        "elevator_below_min": (
-            f"elevator = {np.degrees(value):+.2f} deg, beyond the limit "
-            f"{np.degrees(limit):+.2f} deg"
-        ),
-        "alpha_above_range": f"alpha = {np.degrees(value):.2f} deg, above the validity range",
-        "alpha_below_range": f"alpha = {np.degrees(value):.2f} deg, below the validity range",
-    }[reason]
+        )
+    else:
+        side = "above" if reason == "alpha_above_range" else "below"
+        needs = f"alpha = {np.degrees(value):.2f} deg, {side} the validity range"
     return TrimError(
         f"no trim at {airspeed:g} m/s: it needs {needs}", reason=reason, value=value, limit=limit
     )
@@ -664,6 +661,23 @@ def _aircraft_row(aircraft: Aircraft | tuple[Aircraft, ...], index: int) -> Airc
     )
 
 
+def _take(aircraft: Aircraft, index: NDArray[np.intp]) -> Aircraft:
+    """The rows ``index`` of a batch (a single aircraft stays as it is)."""
+    if np.ndim(aircraft.mass_kg) == 0:
+        return aircraft
+
+    def rows(obj: object) -> dict[str, Any]:
+        return {
+            f.name: value[index]
+            for f in dataclasses.fields(obj)  # type: ignore[arg-type]
+            if isinstance(value := getattr(obj, f.name), np.ndarray)
+        }
+
+    return dataclasses.replace(
+        aircraft, aero=dataclasses.replace(aircraft.aero, **rows(aircraft.aero)), **rows(aircraft)
+    )
+
+
 def _batch_size(aircraft: Aircraft) -> int | None:
     """N of a stacked batch, None for one aircraft."""
     shape = np.shape(aircraft.mass_kg)
@@ -697,28 +711,26 @@ def _first_bad(name: str, values: NDArray[np.float64], bad: NDArray[np.bool_], n
 
 
 def _bisect(
-    function: object,
+    function: Callable[[NDArray[np.float64]], NDArray[np.float64]],
     lo: NDArray[np.float64],
     hi: NDArray[np.float64],
     g_lo: NDArray[np.float64],
-    active: NDArray[np.bool_],
 ) -> NDArray[np.float64]:
-    """Roots of ``function`` in [lo, hi] where ``active`` (a sign change there), else NaN.
+    """Roots of ``function`` in [lo, hi], each holding a sign change (``g_lo`` at ``lo``).
 
     Vectorised bisection down to :data:`_BISECTION_XTOL_RAD`: robust, and at about 50
     evaluations of ``function`` for the whole batch, as cheap as anything per root.
     """
-    a, b = np.where(active, lo, 0.0), np.where(active, hi, 0.0)
-    negative_at_a = np.where(active, g_lo, 1.0) < 0
+    a, b = lo.copy(), hi.copy()
+    negative_at_a = g_lo < 0
     width = float(np.max(b - a, initial=0.0))
     steps = int(np.ceil(np.log2(width / _BISECTION_XTOL_RAD))) + 1 if width > 0 else 0
     for _ in range(steps):
         middle = 0.5 * (a + b)
-        g_middle = function(middle)  # type: ignore[operator]
-        move_a = (g_middle < 0) == negative_at_a  # the sign change is in [middle, b]
+        move_a = (function(middle) < 0) == negative_at_a  # the sign change is in [middle, b]
         a = np.where(move_a, middle, a)
         b = np.where(move_a, b, middle)
-    return np.where(active, 0.5 * (a + b), np.nan)
+    return 0.5 * (a + b)
 
 
 def trim_batch(
@@ -839,7 +851,7 @@ def _solve_batch(
     mach = airspeed / air.speed_of_sound_mps
     too_fast = mach >= MAX_MACH
     fail(too_fast, "mach_above_model", mach, MAX_MACH)
-    for i in np.flatnonzero(too_fast):
+    for i in np.flatnonzero(too_fast).tolist():
         message[i] = str(_mach_error(float(airspeed[i]), float(mach[i])))
 
     # 2. a sign change of g(alpha) inside the alpha range (the reduction of the module docstring)
@@ -849,31 +861,39 @@ def _solve_batch(
     else:
         lo, hi = np.full(n, _ALPHA_SEARCH_RAD[0]), np.full(n, _ALPHA_SEARCH_RAD[1])
 
-    def g(alpha: NDArray[np.float64]) -> NDArray[np.float64]:
-        return np.broadcast_to(_lift_balance(alpha, batch, airspeed, gamma, qs), (n,))
+    def balance(index: NDArray[np.intp]) -> Callable[[NDArray[np.float64]], NDArray[np.float64]]:
+        """g(alpha) of the rows ``index`` (module docstring)."""
+        part = _take(batch, index)
+        v, path, q = airspeed[index], gamma[index], qs[index]
+        return lambda alpha: np.broadcast_to(_lift_balance(alpha, part, v, path, q), alpha.shape)
 
-    g_lo, g_hi = g(lo), g(hi)
+    everyone = np.arange(n)
+    g_lo, g_hi = balance(everyone)(lo), balance(everyone)(hi)
     pending = reason == ""
     broken = pending & ~(np.isfinite(g_lo) & np.isfinite(g_hi))
     reason[broken] = "not_finite"
-    for i in np.flatnonzero(broken):
+    for i in np.flatnonzero(broken).tolist():
         name = rows[i].name if rows is not None else batch.name
         message[i] = _not_finite_message(name, float(airspeed[i]), float(weight[i]), float(qs[i]))
     pending = reason == ""
-    outside = pending & (g_lo * g_hi > 0)
-    if np.any(outside):  # locate the trim outside the range, if any, to report it
-        too_slow = g_hi < 0  # even the highest valid alpha gives too little lift
-        s_lo = np.where(too_slow, hi, _ALPHA_SEARCH_RAD[0])
-        s_hi = np.where(too_slow, _ALPHA_SEARCH_RAD[1], lo)
-        gs_lo, gs_hi = g(s_lo), g(s_hi)
-        searchable = outside & (s_lo < s_hi) & (gs_lo * gs_hi < 0)
-        needed = _bisect(g, s_lo, s_hi, gs_lo, searchable)
-        for i in np.flatnonzero(outside):
+    outside = np.flatnonzero(pending & (g_lo * g_hi > 0))
+    if outside.size:  # locate the trim outside the range, if any, to report it
+        too_slow = g_hi[outside] < 0  # even the highest valid alpha gives too little lift
+        s_lo = np.where(too_slow, hi[outside], _ALPHA_SEARCH_RAD[0])
+        s_hi = np.where(too_slow, _ALPHA_SEARCH_RAD[1], lo[outside])
+        g_out = balance(outside)
+        gs_lo, gs_hi = g_out(s_lo), g_out(s_hi)
+        searchable = (s_lo < s_hi) & (gs_lo * gs_hi < 0)
+        needed = np.full(outside.size, np.nan)
+        if np.any(searchable):
+            found = np.flatnonzero(searchable)
+            needed[found] = _bisect(balance(outside[found]), s_lo[found], s_hi[found], gs_lo[found])
+        for k, i in enumerate(outside.tolist()):
             error = _range_error(
                 float(airspeed[i]),
-                float(needed[i]),
-                float(hi[i] if too_slow[i] else lo[i]),
-                too_slow=bool(too_slow[i]),
+                float(needed[k]),
+                float(hi[i] if too_slow[k] else lo[i]),
+                too_slow=bool(too_slow[k]),
             )
             reason[i], value[i], limit[i], message[i] = (
                 error.reason,
@@ -882,26 +902,36 @@ def _solve_batch(
                 str(error),
             )
     solvable = reason == ""
+    solved = np.flatnonzero(solvable)
 
     # 3. alpha by bisection, thrust and elevator in closed form (eqs 9 and 12)
-    alpha = _bisect(g, lo, hi, g_lo, solvable)
-    thrust, elevator = _thrust_and_elevator(alpha, batch, airspeed, gamma, qs)
-    z = np.stack([alpha, np.broadcast_to(elevator, (n,)), np.broadcast_to(thrust, (n,))], axis=-1)
+    part = _take(batch, solved)
+    alpha = _bisect(balance(solved), lo[solved], hi[solved], g_lo[solved])
+    thrust, elevator = _thrust_and_elevator(
+        alpha, part, airspeed[solved], gamma[solved], qs[solved]
+    )
+    shape = alpha.shape
+    z_solved = np.stack(
+        [alpha, np.broadcast_to(elevator, shape), np.broadcast_to(thrust, shape)], axis=-1
+    )
 
     # 4. Newton polish of the residuals of the equations of motion themselves
-    z, residuals = _polish(batch, z, airspeed, altitude, gamma, solvable)
+    z, residuals = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+    z[solved], residuals[solved] = _polish(
+        part, z_solved, airspeed[solved], altitude[solved], gamma[solved]
+    )
     worst = np.max(np.abs(residuals), axis=-1)
     unconverged = solvable & ~(worst <= TRIM_TOLERANCE)  # NaN is not converged
     fail(unconverged, "not_converged", worst, TRIM_TOLERANCE)
-    for i in np.flatnonzero(unconverged):
+    for i in np.flatnonzero(unconverged).tolist():
         message[i] = _not_converged_message(float(airspeed[i]), float(altitude[i]), float(worst[i]))
 
     # 5. the limits, in the order trim reports them
     if enforce_limits:
         for tag, over, needs, bound in _limit_checks(batch, z[:, 0], z[:, 1], z[:, 2]):
-            hit = (reason == "") & np.broadcast_to(over, (n,))
+            hit = (reason == "") & np.broadcast_to(over, (n,))  # NaN rows never compare
             fail(hit, tag, needs, bound)
-            for i in np.flatnonzero(hit):
+            for i in np.flatnonzero(hit).tolist():
                 message[i] = str(
                     _limit_error(tag, float(airspeed[i]), float(value[i]), float(limit[i]))
                 )
@@ -915,14 +945,14 @@ def _solve_batch(
         gamma_rad=gamma,
         ok=ok,
         reason=reason.astype(str),
-        message=message.astype(str),
+        message=message,
         value=value,
         limit=limit,
         alpha_rad=trimmed[:, 0],
         theta_rad=trimmed[:, 0] + gamma,
         elevator_rad=trimmed[:, 1],
         thrust_N=trimmed[:, 2],
-        residuals=np.where(solvable[:, None], residuals, np.nan),
+        residuals=residuals,
     )
 
 
@@ -932,7 +962,6 @@ def _polish(
     airspeed: NDArray[np.float64],
     altitude: NDArray[np.float64],
     gamma: NDArray[np.float64],
-    active: NDArray[np.bool_],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Newton steps on (alpha, elevator, thrust) of shape (N, 3) until each residual stops
     falling; the Jacobians by forward differences, solved as one stack. Returns the best z
@@ -948,26 +977,25 @@ def _polish(
         x[:, State.ALTITUDE] = altitude
         return longitudinal_derivatives(0.0, x, zz[:, 1:], batch)[:, balanced]
 
-    z = np.where(active[:, None], z, 0.0)
+    active = np.ones(n, dtype=bool)
     r = residual(z)
-    size = np.max(np.abs(r), axis=-1)
+    size = np.max(np.abs(r), axis=-1, initial=0.0)
     for _ in range(_POLISH_STEPS):
+        if not np.any(active):
+            break
         steps = _JACOBIAN_STEP * np.maximum(1.0, np.abs(z))
         jacobian = np.empty((n, 3, 3))
         for j in range(3):
             shifted = z.copy()
             shifted[:, j] += steps[:, j]
             jacobian[:, :, j] = (residual(shifted) - r) / steps[:, j, None]
-        usable = (
-            active & np.isfinite(jacobian).all(axis=(1, 2)) & (np.abs(np.linalg.det(jacobian)) > 0)
-        )
-        if not np.any(usable):
-            break
+        usable = active & np.isfinite(jacobian).all(axis=(1, 2))
+        usable[usable] &= np.abs(np.linalg.det(jacobian[usable])) > 0
         delta = np.zeros_like(z)
         delta[usable] = np.linalg.solve(jacobian[usable], -r[usable, :, None])[:, :, 0]
         candidate = z + delta
         r_new = residual(candidate)
-        size_new = np.max(np.abs(r_new), axis=-1)
+        size_new = np.max(np.abs(r_new), axis=-1, initial=0.0)
         better = usable & (size_new < size)
         z = np.where(better[:, None], candidate, z)
         r = np.where(better[:, None], r_new, r)
@@ -975,6 +1003,4 @@ def _polish(
         # a row is done when its step stops helping or falls to rounding (a few ulp)
         rounding = 8 * np.finfo(float).eps * np.maximum(1.0, np.abs(z))
         active = better & np.any(np.abs(delta) > rounding, axis=-1)
-        if not np.any(active):
-            break
     return z, r
