@@ -5,8 +5,9 @@ and axes) flies the aircraft of benchmarks/jsbsim_model.py: gffsim's C_L, C_D an
 COB-2021-1010 eqs 16-19, mass, I_yy, S, c, thrust along body x at the offset Z_E, on a still,
 nearly flat planet with g0 at the trim altitude. From the gffsim trim it flies the 20 s doublet
 (+1 deg from 1 s, half-period 0.5 s) at 1 ms with Adams-Bashforth 4. Measured: alpha agrees
-with ``simulate`` at rtol 1e-12 to 1.3e-7 rad (the swing is 0.068 rad); a 1 % change of C_mq,
-I_yy or the Oswald efficiency in JSBSim's copy moves alpha by 5e-5 to 3e-4 rad.
+with ``simulate`` at rtol 1e-12 to 1.25e-7 rad, and to 7e-9 rad after 5 s (the swing is
+0.068 rad); a 1 % change of C_mq, I_yy or the Oswald efficiency in JSBSim's copy moves alpha
+by 5e-5 to 3e-4 rad.
 
 Skipped when jsbsim is not installed (``pip install jsbsim``).
 """
@@ -47,8 +48,9 @@ def test_doublet_alpha_agrees_with_jsbsim(jsbsim_model: ModuleType, gff14: Aircr
     assert flown.time_s[-1] == pytest.approx(20.0)
     assert np.ptp(alpha) > 0.06  # the doublet moves alpha by 0.068 rad: the check is not idle
     assert np.ptp(flown.alpha_rad) == pytest.approx(np.ptp(alpha), rel=1e-5)
-    assert error[flown.time_s < 1.0].max() < 1e-8  # the gffsim trim holds in JSBSim
-    assert error.max() < 3e-7  # measured 1.3e-7 rad
+    assert error[flown.time_s < 1.0].max() < 1e-9  # the gffsim trim holds in JSBSim (4e-11)
+    assert error.max() < 3e-7  # measured 1.25e-7 rad, at the doublet's steps (JSBSim's AB4)
+    assert error[flown.time_s > 5.0].max() < 3e-8  # measured 7e-9 rad
     udot, wdot, qdot = flown.start_derivatives  # JSBSim's accelerations at the gffsim trim
     assert abs(udot) < 1e-9 and abs(wdot) < 1e-9 and abs(qdot) < 1e-9
 
