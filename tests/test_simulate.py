@@ -346,19 +346,30 @@ def test_a_fast_but_real_servo_still_runs(gff14, trim_40mps):
 def test_too_much_turbulence_or_memory_is_refused(gff14, trim_40mps):
     from gffsim.vehicle import FlightTestSetup
 
-    # 5000 s of turbulence at 20 Hz: about 60 evaluations per sample, 6e6 > 5e6
+    # adaptive: 5000 s of turbulence at 20 Hz, about 60 evaluations per sample, 6e6 > 5e6
     message = _refused_quickly(
         "duration_s = 5000 s of turbulence at turbulence_rate_hz = 20 Hz",
         gff14,
         trim_40mps,
         5000.0,
         rate_hz=1.0,
+        method="adaptive",
         setup=FlightTestSetup(turbulence="light"),
     )
     assert "limit is 5e+06" in message
+    # fixed steps of 10 ms: 20,000 s is 2e6 steps, beyond 5e6 evaluations / 4 per step
+    message = _refused_quickly(
+        "method 'rk4' integrates in fixed steps of at most 0.01 s",
+        gff14,
+        trim_40mps,
+        20_000.0,
+        rate_hz=1.0,
+        setup=FlightTestSetup(turbulence="light"),
+    )
+    assert "needs 2e+06 steps, and the limit is 1.25e+06" in message
     # 1.5e7 output samples are below the sample limit but not below the memory limit:
     # 10 columns of float64 alone are 1.2 GB, and the states and signals are copied
-    message = _refused_quickly("GiB", gff14, trim_40mps, 1e5, rate_hz=150.0)
+    message = _refused_quickly("GiB", gff14, trim_40mps, 1e5, rate_hz=150.0, method="adaptive")
     assert "1.5e+07 output samples x 10 columns" in message
 
 
@@ -372,7 +383,7 @@ def test_a_run_that_needs_far_more_work_than_estimated_gives_up_in_one_line(
     monkeypatch.setattr(simulate_module, "_EVALUATIONS_PER_TIME_CONSTANT", 0.0)
     # estimate: 10 + 4 evaluations; the budget is twice the limit, 200; a doublet needs ~800
     with pytest.raises(NoSolutionError, match="gave up after 200 evaluations") as caught:
-        simulate(gff14, trim_40mps, 10.0, elevator=DOUBLET)
+        simulate(gff14, trim_40mps, 10.0, elevator=DOUBLET, method="adaptive")
     assert "\n" not in str(caught.value) and "duration_s = 10 s" in str(caught.value)
 
 
@@ -383,10 +394,28 @@ def test_a_diverging_model_fails_with_one_line_of_ours_and_no_warnings(gff14, tr
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # numpy's overflow warnings must not reach the user
         with pytest.raises(NoSolutionError) as caught:
-            simulate(thrusting, trim_40mps.state, 10.0, base_inputs=trim_40mps.inputs)
+            simulate(
+                thrusting,
+                trim_40mps.state,
+                10.0,
+                base_inputs=trim_40mps.inputs,
+                method="adaptive",
+            )
     message = str(caught.value)
     assert message.startswith("the integrator could not continue at t = 0.0")
     assert "\n" not in message and "Required step size" not in message  # not scipy's words
+
+
+def test_a_diverging_model_in_fixed_steps_fails_with_one_line(gff14, trim_40mps):
+    # C_D0 = -1e300: the drag force overflows to infinity in the first stage
+    thrusting = gff14.replace(cd0=-1e300)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(NoSolutionError) as caught:
+            simulate(thrusting, trim_40mps.state, 10.0, base_inputs=trim_40mps.inputs)
+    message = str(caught.value)
+    assert message.startswith("the simulation diverged near t = ")
+    assert "\n" not in message
 
 
 # --- how a run reports itself ------------------------------------------------------------------
@@ -570,10 +599,16 @@ def test_a_sampled_input_is_not_restarted_at_every_sample(gff14, trim_40mps, mon
 
     monkeypatch.setattr(module, "vehicle_rates", counted)
     t, u = _logged_elevator(60.0)
+    # the rigid aircraft: the compiled kernel flies it, no Python right-hand side is called
     simulate(gff14, trim_40mps, 60.0, elevator=Sampled(t, u))
-    # one RK4 step of four evaluations per 10 ms sample; restarting DOP853 at each sample
-    # costs at least 14 (its start-up and one step of 12)
-    assert len(calls) == 4 * 6000
+    assert calls == []
+    # with the servo, Python RK4: four evaluations per step, and the steps end on the 6000
+    # samples (a fixed step of at most 10 ms and a quarter of the servo's lag); restarting
+    # DOP853 at each sample costs at least 14 (its start-up and one step of 12)
+    setup = module.FlightTestSetup(actuator=True)
+    limit_s = module._fixed_step_limit(gff14, setup, trim_40mps.state)
+    simulate(gff14, trim_40mps, 60.0, elevator=Sampled(t, u), setup=setup)
+    assert len(calls) == 4 * 6000 * math.ceil(0.01 / limit_s - 1e-9)
 
 
 def test_a_sampled_input_stops_on_the_same_event_as_its_manoeuvre(gff14, trim_40mps):

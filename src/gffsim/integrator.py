@@ -48,6 +48,7 @@ __all__ = [
     "DIVERGED",
     "batch_loop",
     "batch_loop_numpy",
+    "fly_path",
     "path_loop",
     "stage_times",
     "step_grid",
@@ -442,3 +443,60 @@ def batch_loop_numpy(
     final[:] = np.column_stack(z)
     stop_code[:] = code
     stop_time[:] = t_stop
+
+
+def fly_path(
+    p: NDArray[np.float64],
+    z0: NDArray[np.float64],
+    base: NDArray[np.float64],
+    grid: NDArray[np.float64],
+    commands: NDArray[np.float64],
+    wind: NDArray[np.float64] | None,
+    ground_m: float,
+    min_airspeed_mps: float,
+    *,
+    compiled: bool,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int, int]:
+    """Fly one aircraft with :func:`path_loop`, compiled by numba or as plain Python.
+
+    Parameters
+    ----------
+    p, z0, base, grid, commands, ground_m, min_airspeed_mps
+        As for :func:`path_loop`.
+    wind
+        Gusts at the step ends and middles, shape ``(2 n + 1, 2)`` [m/s], or None.
+    compiled
+        Use the numba copy (:func:`gffsim._numba.compiled`).
+
+    Returns
+    -------
+    tuple
+        States ``(m + 1, 6)`` and stages ``(m, 4, 6)`` of the m steps flown, m, and the bit
+        mask of the limits reached (-1 if the state stopped being finite).
+    """
+    steps = grid.size - 1
+    states = np.empty((steps + 1, 6))
+    stages = np.empty((steps, 4, 6))
+    windy = wind is not None
+    wind_array = np.ascontiguousarray(wind) if wind is not None else np.empty((0, 2))
+    arguments = (
+        np.ascontiguousarray(p, dtype=float),
+        np.ascontiguousarray(z0, dtype=float),
+        np.ascontiguousarray(base, dtype=float),
+        np.ascontiguousarray(grid, dtype=float),
+        np.ascontiguousarray(commands, dtype=float),
+        wind_array,
+        windy,
+        float(ground_m),
+        float(min_airspeed_mps),
+        states,
+        stages,
+    )
+    if compiled:
+        from gffsim import _numba
+
+        flown, fired = _numba.compiled().path_loop(*arguments)
+    else:
+        with np.errstate(all="ignore"):
+            flown, fired = path_loop(*arguments)
+    return states[: flown + 1], stages[:flown], int(flown), int(fired)

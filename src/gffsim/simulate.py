@@ -53,7 +53,8 @@ from scipy.integrate import solve_ivp
 
 from gffsim.aircraft.model import Aircraft
 from gffsim.atmosphere import density_kgpm3
-from gffsim.dynamics.longitudinal import INPUT_NAMES, STATE_NAMES, Input, State
+from gffsim.dynamics.kernel import air_relative
+from gffsim.dynamics.longitudinal import INPUT_NAMES, STATE_NAMES, Input, State, kernel_row
 from gffsim.errors import InputError, NoSolutionError, shown
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
 from gffsim.markdown import markdown_cell, markdown_table
@@ -396,6 +397,7 @@ def _check_positive(name: str, value: float) -> None:
         raise InputError(f"{name} = {value:g} must be a positive number")
 
 
+METHODS = ("auto", "rk4", "adaptive")
 RTOL_RANGE = (1e-13, 1e-2)  # below 100 machine epsilons the integrator cannot honour it
 
 
@@ -418,9 +420,8 @@ def _air_relative(wind: WindField | None, t: float, z: NDArray[np.float64]) -> t
     if wind is None:
         return speed, alpha
     gust_u, gust_w = (float(v) for v in wind(t))
-    u_air = speed * np.cos(alpha) - gust_u
-    w_air = speed * np.sin(alpha) - gust_w
-    return float(np.hypot(u_air, w_air)), float(np.arctan2(w_air, u_air))
+    air = air_relative(speed, alpha, gust_u, gust_w)
+    return float(air[0]), float(air[1])
 
 
 def _events(
@@ -505,8 +506,9 @@ def simulate(
     base_inputs: ArrayLike | None = None,
     setup: FlightTestSetup | None = None,
     rate_hz: float = 100.0,
-    rtol: float = DEFAULT_RTOL,
-    atol: ArrayLike = DEFAULT_ATOL,
+    method: str = "auto",
+    rtol: float | None = None,
+    atol: ArrayLike | None = None,
     min_airspeed_mps: float = 5.0,
     ground_altitude_m: float = 0.0,
 ) -> SimulationResult:
@@ -541,10 +543,18 @@ def simulate(
         is also what a setup with everything off gives, exactly.
     rate_hz
         Output sample rate [Hz]; samples are at ``k / rate_hz``.
+    method
+        ``"rk4"``: fixed-step classical Runge-Kutta in the compiled kernel
+        (:mod:`gffsim.integrator`), steps of at most 10 ms ending on every input switch;
+        ``"adaptive"``: DOP853 restarted at every switch, with ``rtol`` and ``atol``;
+        ``"auto"`` (the default): ``"rk4"`` unless tolerances are given. A run with an engine
+        spool, a servo or fuel burn is integrated by the same RK4 in Python (sampled inputs)
+        or adaptively. Both keep alpha within 1e-6 rad of a converged reference over 20 s of a
+        doublet (RK4: 7e-10 rad on the GFF).
     rtol, atol
-        Integrator tolerances: relative [-] and absolute for the six rigid-body states [state
-        units]. The defaults keep alpha within 1e-6 rad of a converged reference over 20 s of
-        a doublet.
+        Tolerances of the adaptive method: relative [-] (default :data:`DEFAULT_RTOL`) and
+        absolute for the six rigid-body states [state units] (default :data:`DEFAULT_ATOL`).
+        Giving either chooses the adaptive method under ``"auto"``.
     min_airspeed_mps
         Airspeed below which the run stops [m/s].
     ground_altitude_m
@@ -569,6 +579,13 @@ def simulate(
     """
     _check_positive("duration_s", duration_s)
     _check_positive("rate_hz", rate_hz)
+    if method not in METHODS:
+        raise InputError(f"method = {shown(str(method))!r} must be one of {', '.join(METHODS)}")
+    if method == "rk4" and (rtol is not None or atol is not None):
+        raise InputError("rtol and atol are tolerances of method 'adaptive', not of 'rk4'")
+    adaptive = method == "adaptive" or (method == "auto" and (rtol, atol) != (None, None))
+    rtol = DEFAULT_RTOL if rtol is None else rtol
+    atol = DEFAULT_ATOL if atol is None else atol
     _check_tolerances(rtol, atol)
     if not (math.isfinite(min_airspeed_mps) and min_airspeed_mps >= 0):
         raise InputError(f"min_airspeed_mps = {min_airspeed_mps:g} must be 0 or more")
@@ -627,7 +644,9 @@ def simulate(
     )
     inner = switch_times[(switch_times > 0) & (switch_times < duration_s)]
     edges = np.concatenate(([0.0], inner, [duration_s]))
-    fixed_step = isinstance(elevator_signal, Sampled) or isinstance(power_signal, Sampled)
+    rigid = len(layout.names) == len(State)  # the compiled kernel flies the rigid aircraft
+    sampled = isinstance(elevator_signal, Sampled) or isinstance(power_signal, Sampled)
+    fixed_step = (not adaptive and rigid) or (sampled and method != "adaptive")
     steps_per_span = _fixed_steps(aircraft, setup, x0, edges) if fixed_step else None
     evaluations = _check_work(
         aircraft,
@@ -678,7 +697,19 @@ def simulate(
         events.append((f"fuel exhausted ({capacity:g} kg burned)", fuel_left))
 
     trajectory: Callable[[NDArray[np.float64]], NDArray[np.float64]]
-    if steps_per_span is not None:
+    if steps_per_span is not None and rigid:
+        trajectory, stop_reason, stop_time = _integrate_compiled(
+            aircraft,
+            (u_base[Input.ELEVATOR], power_base),
+            (elevator_signal, power_signal),
+            _fixed_step_grid(edges, steps_per_span),
+            z0,
+            wind,
+            events,
+            duration_s,
+            (ground_altitude_m, min_airspeed_mps),
+        )
+    elif steps_per_span is not None:
         grid = _fixed_step_grid(edges, steps_per_span)
         trajectory, stop_reason, stop_time = _integrate_fixed_step(
             lambda e, p: vehicle_rates(aircraft, setup, layout, wind, e, p),
@@ -833,7 +864,7 @@ def _fixed_steps(
     if not total <= most:
         fastest, what = _fastest_time_constant(aircraft, setup, x0)
         raise InputError(
-            f"a run with a sampled input is integrated in fixed steps of at most {limit_s:.3g} s "
+            f"method 'rk4' integrates in fixed steps of at most {limit_s:.3g} s "
             f"({what} {fastest:.3g} s): duration_s = {edges[-1]:g} s needs {total:.3g} steps, "
             f"and the limit is {most:.3g} (real servo, spool and airframe time constants are "
             "above about 1 ms)"
@@ -903,8 +934,6 @@ def _integrate_fixed_step(
 
     Returns the trajectory, the stop reason and the stop time [s].
     """
-    from scipy.optimize import brentq
-
     starts, ends = grid_s[:-1], grid_s[1:]
     steps = ends - starts
     before_end = np.nextafter(ends, -np.inf)
@@ -958,16 +987,80 @@ def _integrate_fixed_step(
                 break
     trajectory = _FixedStepTrajectory(grid_s[: last + 1], states[: last + 1], stages[:last])
     if fired:
-        t_a, t_b = float(grid_s[last - 1]), float(grid_s[last])
-
-        def along(i: int) -> Callable[[float], float]:
-            g = events[i][1]
-            return lambda t: float(g(t, trajectory(np.array([t]))[0]))
-
-        roots = [(brentq(along(i), t_a, t_b, xtol=1e-12), i) for i in fired]
-        stop_time, first = min(roots)
-        stop_reason = events[first][0]
+        stop_reason, stop_time = _stop_within_last_step(trajectory, events, fired)
     return trajectory, stop_reason, float(stop_time)
+
+
+def _stop_within_last_step(
+    trajectory: _FixedStepTrajectory, events: list[_Event], fired: list[int]
+) -> tuple[str, float]:
+    """The first event to fire inside the last step, found on the continuous extension by
+    Brent's method: its reason and time [s]."""
+    from scipy.optimize import brentq
+
+    t_a, t_b = float(trajectory.grid_s[-2]), float(trajectory.grid_s[-1])
+
+    def along(i: int) -> Callable[[float], float]:
+        g = events[i][1]
+        return lambda t: float(g(t, trajectory(np.array([t]))[0]))
+
+    roots = [(brentq(along(i), t_a, t_b, xtol=1e-12), i) for i in fired]
+    stop_time, first = min(roots)
+    return events[first][0], float(stop_time)
+
+
+def _integrate_compiled(
+    aircraft: Aircraft,
+    base: tuple[float, float],
+    signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
+    grid_s: NDArray[np.float64],
+    z0: NDArray[np.float64],
+    wind: WindField | None,
+    events: list[_Event],
+    duration_s: float,
+    limits: tuple[float, float],
+) -> tuple[_FixedStepTrajectory, str, float]:
+    """Classical RK4 of the rigid aircraft in the compiled kernel (:func:`gffsim.integrator.
+    fly_path`), on ``grid_s``; the inputs at every stage time and the wind at every step end
+    and middle are evaluated once, before the loop. Numba compiles the kernel on the first run
+    on a machine and caches it; without numba the same loop runs in Python.
+
+    Returns the trajectory, the stop reason and the stop time [s].
+    """
+    from gffsim import _numba
+    from gffsim.integrator import fly_path, stage_times
+
+    steps = grid_s.size - 1
+    commands = np.empty((steps, 3, 2))
+    for k, times in enumerate(stage_times(grid_s)):
+        commands[:, k, 0] = signals[0](times)
+        commands[:, k, 1] = signals[1](times)
+    gusts = None
+    if wind is not None:
+        times = np.empty(2 * steps + 1)
+        times[0::2], times[1::2] = grid_s, 0.5 * (grid_s[:-1] + grid_s[1:])
+        gusts = np.column_stack(wind(times))
+    states, stages, flown, fired = fly_path(
+        np.array(kernel_row(aircraft), dtype=float),
+        z0,
+        np.array(base, dtype=float),
+        grid_s,
+        commands,
+        gusts,
+        *limits,
+        compiled=_numba.available(),
+    )
+    if fired < 0:
+        raise NoSolutionError(
+            f"the simulation diverged near t = {grid_s[flown]:.6g} s: a state became infinite "
+            "or NaN (the model's figures are far outside a flying aircraft's)"
+        )
+    trajectory = _FixedStepTrajectory(grid_s[: flown + 1], states, stages)
+    if fired == 0:
+        return trajectory, COMPLETED, float(duration_s)
+    # the kernel's limits are the events' first four, in the same order
+    reached = [j for j in range(4) if fired & (1 << j)]
+    return (trajectory, *_stop_within_last_step(trajectory, events, reached))
 
 
 def _wrap_at_commas(text: str, *, width: int, indent: str) -> list[str]:

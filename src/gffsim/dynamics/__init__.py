@@ -10,6 +10,7 @@ from gffsim.dynamics.longitudinal import (
     flight_path_angle_rad,
     longitudinal_derivatives,
     normal_load_factor,
+    observations,
 )
 
 __all__ = [
@@ -22,4 +23,5 @@ __all__ = [
     "flight_path_angle_rad",
     "longitudinal_derivatives",
     "normal_load_factor",
+    "observations",
 ]

@@ -13,14 +13,22 @@ Control and Simulation*, 3rd ed., eq 2.5-5 reduced to the vertical plane).
 
 from __future__ import annotations
 
+from dataclasses import fields
 from enum import IntEnum
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gffsim.aero import aero_coefficients
-from gffsim.aircraft.model import Aircraft
-from gffsim.atmosphere import GRAVITY_MPS2, density_kgpm3
+from gffsim.aircraft.model import AeroDerivatives, Aircraft
+from gffsim.dynamics.kernel import (
+    OUTPUT_NAMES,
+    P_MASS,
+    PARAMETER_LAYOUT,
+    flow,
+    observe,
+    rigid_rates,
+)
 
 __all__ = [
     "INPUT_NAMES",
@@ -30,9 +38,13 @@ __all__ = [
     "Input",
     "State",
     "flight_path_angle_rad",
+    "kernel_row",
     "longitudinal_derivatives",
     "normal_load_factor",
+    "observations",
 ]
+
+_AERO_NAMES = frozenset(f.name for f in fields(AeroDerivatives))
 
 
 class State(IntEnum):
@@ -83,6 +95,28 @@ def flight_path_angle_rad(state: ArrayLike) -> NDArray[np.float64]:
     return x[..., State.THETA] - x[..., State.ALPHA]
 
 
+def _kernel_inputs(
+    x: ArrayLike,
+    u: ArrayLike,
+    aircraft: Aircraft,
+    gust_u_mps: ArrayLike | None,
+    gust_w_mps: ArrayLike | None,
+    mass_kg: ArrayLike | None,
+) -> tuple[Any, Any, Any, Any, Any, Any]:
+    """State, air-relative flow, elevator, thrust, mass and parameters in kernel form."""
+    x = np.asarray(x, dtype=float)
+    u = np.asarray(u, dtype=float)
+    # [()] turns the 0-d arrays of a single state into floats (much quicker arithmetic)
+    z = tuple(x[..., j][()] for j in range(len(State)))
+    p = kernel_row(aircraft)
+    windy = gust_u_mps is not None or gust_w_mps is not None
+    gust_u = _numeric(0.0 if gust_u_mps is None else gust_u_mps)
+    gust_w = _numeric(0.0 if gust_w_mps is None else gust_w_mps)
+    air = flow(z, gust_u, gust_w, windy)
+    mass = p[P_MASS] if mass_kg is None else _numeric(mass_kg)
+    return z, air, u[..., Input.ELEVATOR][()], u[..., Input.THRUST][()], mass, p
+
+
 def longitudinal_derivatives(
     t: float,
     x: ArrayLike,
@@ -94,6 +128,9 @@ def longitudinal_derivatives(
     mass_kg: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
     """State derivatives xdot = f(t, x, u, aircraft), COB-2021-1010 eqs 9-14.
+
+    The equations are those the compiled integrator runs
+    (:func:`gffsim.dynamics.kernel.rigid_rates`), evaluated here with NumPy.
 
     Parameters
     ----------
@@ -108,7 +145,7 @@ def longitudinal_derivatives(
     gust_u_mps, gust_w_mps
         Velocity of the air mass along body x and body z (down) [m/s], or None for still air.
         Aerodynamic forces then act on the air-relative velocity (u - u_g, w - w_g) and are
-        rotated into the axes of the inertial velocity; V and alpha stay inertial.
+        projected on the axes of the inertial velocity; V and alpha stay inertial.
     mass_kg
         Mass [kg] in place of ``aircraft.mass_kg`` (for fuel burn), or None.
 
@@ -117,53 +154,52 @@ def longitudinal_derivatives(
     numpy.ndarray
         xdot, shape ``(..., 6)``: [m/s^2, rad/s, rad/s, rad/s^2, m/s, m/s].
     """
-    x = np.asarray(x, dtype=float)
-    u = np.asarray(u, dtype=float)
-    # [()] turns the 0-d arrays of a single state into scalars (much quicker arithmetic)
-    airspeed = x[..., State.AIRSPEED][()]
-    alpha = x[..., State.ALPHA][()]
-    theta = x[..., State.THETA][()]
-    pitch_rate = x[..., State.PITCH_RATE][()]
-    altitude = x[..., State.ALTITUDE][()]
-    elevator = u[..., Input.ELEVATOR][()]
-    thrust = u[..., Input.THRUST][()]
-
-    mass = aircraft.mass_kg if mass_kg is None else np.asarray(mass_kg, dtype=float)
-    gamma = theta - alpha
-    sin_alpha, cos_alpha = np.sin(alpha), np.cos(alpha)
-    sin_gamma, cos_gamma = np.sin(gamma), np.cos(gamma)
-    still_air = gust_u_mps is None and gust_w_mps is None
-    if still_air:
-        air_speed, air_alpha = airspeed, alpha
-    else:  # air-relative velocity in body axes: (V cos a - u_g, V sin a - w_g)
-        u_air = airspeed * cos_alpha - (0.0 if gust_u_mps is None else gust_u_mps)
-        w_air = airspeed * sin_alpha - (0.0 if gust_w_mps is None else gust_w_mps)
-        air_speed, air_alpha = np.hypot(u_air, w_air), np.arctan2(w_air, u_air)
-    dynamic_pressure = 0.5 * density_kgpm3(altitude) * air_speed**2  # eq 15
-    coeff = aero_coefficients(air_alpha, pitch_rate, air_speed, elevator, aircraft)
-    qs = dynamic_pressure * aircraft.wing_area_m2
-    lift, drag = qs * coeff.lift, qs * coeff.drag
-    if not still_air:  # rotate lift and drag from air-relative to inertial wind axes
-        offset = air_alpha - alpha
-        lift, drag = (
-            lift * np.cos(offset) + drag * np.sin(offset),
-            drag * np.cos(offset) - lift * np.sin(offset),
-        )
-
-    return _stack_last(
-        (thrust * cos_alpha - drag) / mass - GRAVITY_MPS2 * sin_gamma,  # eq 9
-        (  # eq 10, with -F_T sin(alpha) (erratum)
-            -thrust * sin_alpha - lift + mass * (airspeed * pitch_rate + GRAVITY_MPS2 * cos_gamma)
-        )
-        / (mass * airspeed),
-        pitch_rate,  # eq 11
-        (  # eq 12, pitch damping D inside C_m
-            qs * aircraft.mean_chord_m * coeff.pitching_moment + thrust * aircraft.thrust_offset_z_m
-        )
-        / aircraft.inertia_yy_kgm2,
-        airspeed * sin_gamma,  # eq 13
-        airspeed * cos_gamma,  # eq 14
+    z, air, elevator, thrust, mass, p = _kernel_inputs(
+        x, u, aircraft, gust_u_mps, gust_w_mps, mass_kg
     )
+    return _stack_last(*rigid_rates(z, air, elevator, thrust, mass, p))
+
+
+def observations(
+    x: ArrayLike,
+    u: ArrayLike,
+    aircraft: Aircraft,
+    *,
+    gust_u_mps: ArrayLike | None = None,
+    gust_w_mps: ArrayLike | None = None,
+    mass_kg: ArrayLike | None = None,
+) -> dict[str, NDArray[np.float64]]:
+    """The observation model y = h(t, x, u, theta): every named output, by name.
+
+    The outputs are :data:`gffsim.dynamics.kernel.OUTPUT_NAMES`: V, alpha, theta, q, h, n_z,
+    a_x and a_z (specific force in body axes, what accelerometers at the centre of gravity
+    read), the pitch acceleration, gamma, and the air-relative V and alpha. The same function
+    gives the compiled integrator's reductions, so simulate, the sensors, the batch and
+    identification all see one model. Sensors act on these true outputs afterwards.
+
+    Parameters
+    ----------
+    x
+        States, shape ``(..., 6)`` [SI, rad].
+    u
+        Inputs, shape ``(..., 2)``: elevator [rad], thrust [N] acting on the airframe.
+    aircraft
+        The aircraft (or a batch).
+    gust_u_mps, gust_w_mps
+        Air-mass velocity along body x and z [m/s], or None for still air.
+    mass_kg
+        Mass [kg] in place of ``aircraft.mass_kg``, or None.
+
+    Returns
+    -------
+    dict
+        Arrays of shape ``x.shape[:-1]``, keyed by output name (units in the name).
+    """
+    z, air, elevator, thrust, mass, p = _kernel_inputs(
+        x, u, aircraft, gust_u_mps, gust_w_mps, mass_kg
+    )
+    values = np.broadcast_arrays(*observe(z, air, elevator, thrust, mass, p))
+    return {name: np.asarray(v, dtype=float) for name, v in zip(OUTPUT_NAMES, values, strict=True)}
 
 
 def normal_load_factor(
@@ -178,7 +214,8 @@ def normal_load_factor(
     """Normal load factor n_z = -a_z / g, what a body-z accelerometer reads, in g [-].
 
     The specific force along body z (down) is a_z = -(L cos a_air + D sin a_air) / m in still
-    or moving air (thrust acts along body x), so in level trim n_z = cos(alpha).
+    or moving air (thrust acts along body x); in steady level flight n_z = cos(theta).
+    The ``nz_g`` output of :func:`observations`.
 
     Parameters
     ----------
@@ -198,19 +235,38 @@ def normal_load_factor(
     numpy.ndarray
         n_z [g], shape ``x.shape[:-1]``.
     """
-    x = np.asarray(x, dtype=float)
-    u = np.asarray(u, dtype=float)
-    airspeed, alpha = x[..., State.AIRSPEED], x[..., State.ALPHA]
-    u_air = airspeed * np.cos(alpha) - (0.0 if gust_u_mps is None else gust_u_mps)
-    w_air = airspeed * np.sin(alpha) - (0.0 if gust_w_mps is None else gust_w_mps)
-    air_speed, air_alpha = np.hypot(u_air, w_air), np.arctan2(w_air, u_air)
-    coeff = aero_coefficients(
-        air_alpha, x[..., State.PITCH_RATE], air_speed, u[..., Input.ELEVATOR], aircraft
+    return observations(
+        x, u, aircraft, gust_u_mps=gust_u_mps, gust_w_mps=gust_w_mps, mass_kg=mass_kg
+    )["nz_g"]
+
+
+def kernel_row(aircraft: Aircraft) -> tuple[Any, ...]:
+    """The kernel's parameters of an aircraft as a tuple (floats, or arrays for a batch).
+
+    Parameters
+    ----------
+    aircraft
+        One aircraft or a stacked batch.
+
+    Returns
+    -------
+    tuple
+        The values of :data:`gffsim.dynamics.kernel.PARAMETER_LAYOUT`, in order.
+    """
+    aero = aircraft.aero
+    return tuple(
+        _numeric(getattr(aero, name) if name in _AERO_NAMES else getattr(aircraft, name))
+        for name in PARAMETER_LAYOUT
     )
-    qs = 0.5 * density_kgpm3(x[..., State.ALTITUDE]) * air_speed**2 * aircraft.wing_area_m2
-    mass = aircraft.mass_kg if mass_kg is None else np.asarray(mass_kg, dtype=float)
-    normal_force = qs * (coeff.lift * np.cos(air_alpha) + coeff.drag * np.sin(air_alpha))
-    return np.asarray(normal_force / (mass * GRAVITY_MPS2), dtype=float)
+
+
+def _numeric(value: Any) -> Any:
+    """A float stays a float (quick scalar arithmetic); anything else becomes an array."""
+    if isinstance(value, float):
+        return value
+    if isinstance(value, int | np.floating | np.integer):
+        return float(value)
+    return np.asarray(value, dtype=float)
 
 
 def _stack_last(*values: ArrayLike) -> NDArray[np.float64]:
