@@ -61,20 +61,69 @@ def test_welch_spectra_match_the_dryden_forms_within_10_percent(long_record):
         assert np.mean(pw[band] / aw[band]) == pytest.approx(1.0, abs=0.10), (low, high)
 
 
-def test_the_exact_discretisation_has_the_dryden_variance():
-    # second method: the stationary covariance of x_{k+1} = Phi x_k + w_k, w ~ N(0, Q), from
-    # the discrete Lyapunov equation P = Phi P Phi' + Q; then var(y) = C P C' must be sigma^2
-    from scipy.linalg import solve_discrete_lyapunov
+# The generator's filters in the nondimensional time s = t / T, realised here by hand from the
+# MIL-F-8785C forms: H_u = sqrt(2) / (1 + p) and H_w = (1 + sqrt(3) p) / (1 + p)^2 per unit
+# sigma (p = T s), u in one state and w in controllable form.
+HAND_FILTERS = {
+    "u": (np.array([[-1.0]]), np.array([[1.0]]), np.array([[math.sqrt(2.0)]])),
+    "w": (
+        np.array([[0.0, 1.0], [-1.0, -2.0]]),
+        np.array([[0.0], [1.0]]),
+        np.array([[1.0, 3**0.5]]),
+    ),
+}
 
-    from gffsim.turbulence import _exact_discrete, _shaping_filters
 
-    p = dryden_parameters(100.0, "moderate")
-    for dt in (0.05, 0.1, 1.0):
-        filters = _shaping_filters(p, 40.0)
-        for (a, b, c), sigma in zip(filters, (p.sigma_u_mps, p.sigma_w_mps), strict=True):
-            phi, q = _exact_discrete(a, b, dt)
-            variance = (c @ solve_discrete_lyapunov(phi, q) @ c.T)[0, 0]
-            assert variance == pytest.approx(sigma**2, rel=1e-12), dt
+def test_the_hand_filters_are_the_mil_f_8785c_transfer_functions():
+    from scipy.signal import ss2tf
+
+    num, den = ss2tf(*HAND_FILTERS["u"], np.zeros((1, 1)))
+    np.testing.assert_allclose(num[0], [0.0, math.sqrt(2.0)], atol=1e-15)
+    np.testing.assert_allclose(den, [1.0, 1.0], atol=1e-15)
+    num, den = ss2tf(*HAND_FILTERS["w"], np.zeros((1, 1)))
+    np.testing.assert_allclose(num[0], [0.0, math.sqrt(3.0), 1.0], atol=1e-15)
+    np.testing.assert_allclose(den, [1.0, 2.0, 1.0], atol=1e-15)  # (1 + p)^2
+
+
+@pytest.mark.parametrize("r", [1e-9, 1e-4, 0.004, 0.05, 0.4, 1.0, 3.0, 12.0, 80.0])
+def test_the_closed_form_discretisation_is_the_van_loan_one(r):
+    # second method: Phi = expm(A r) by scipy, and the noise covariance from the stationary
+    # covariance P (scipy's continuous Lyapunov solver, A P + P A' + B B' = 0) as
+    # Q = P - Phi P Phi' (the state after r from rest has covariance Q); for moderate r also the
+    # Van Loan integral itself by scipy's expm (at r = 1e-9 it gives var = -7e-28 for the
+    # r^3 / 3 = 3.3e-28 of the w filter's first state, at r = 12 a covariance 2e-9 off)
+    from scipy.linalg import expm, solve_continuous_lyapunov
+
+    from gffsim.turbulence import _noise_factors, _output_gains, _transitions
+
+    phi_u, phi_w = _transitions(np.array(r), np.array(r))
+    l_u, l_w = _noise_factors(np.array(r), np.array(r))
+    c_u, c_w = _output_gains()
+    for name, phi, q, c in (
+        ("u", np.array([[phi_u]]), np.array([[l_u**2]]), np.array([[c_u]])),
+        ("w", phi_w, l_w @ l_w.T, c_w[None, :]),
+    ):
+        a, b, c_hand = HAND_FILTERS[name]
+        np.testing.assert_allclose(c, c_hand, rtol=1e-15)
+        np.testing.assert_allclose(phi, expm(a * r), rtol=0, atol=1e-15)
+        p = solve_continuous_lyapunov(a, -b @ b.T)
+        q_hand = p - expm(a * r) @ p @ expm(a * r).T
+        scale = np.sqrt(np.outer(np.diag(q), np.diag(q)))  # each entry to its own size
+        assert np.max(np.abs(q - q_hand)) < 2e-15, name
+        if r >= 0.05:  # below, P - Phi P Phi' loses the small entries to cancellation
+            assert np.max(np.abs(q - q_hand) / scale) < 1e-11, name
+        if 1e-4 <= r <= 3.0:  # beyond, scipy's expm of the Van Loan block loses the small entries
+            n = a.shape[0]
+            block = np.zeros((2 * n, 2 * n))
+            block[:n, :n], block[:n, n:], block[n:, n:] = -a, b @ b.T, a.T
+            van_loan = expm(block * r)
+            q_vl = van_loan[n:, n:].T @ van_loan[:n, n:]  # Phi times the top-right block
+            assert np.max(np.abs(q - q_vl) / scale) < 1e-12, (name, np.abs(q - q_vl) / scale)
+    # an infinite step is the stationary covariance: 1/2 for u, diag(1/4, 1/4) for w, so
+    # var = C P C' = 2/2 = 1 and 1/4 + 3/4 = 1 per unit sigma
+    l_u, l_w = _noise_factors(np.array(np.inf), np.array(np.inf))
+    assert l_u**2 == pytest.approx(0.5, rel=1e-15)
+    np.testing.assert_allclose(l_w @ l_w.T, np.diag([0.25, 0.25]), rtol=0, atol=1e-16)
 
 
 def test_variances_match_sigma_squared(long_record):
@@ -266,7 +315,7 @@ def test_the_turbulence_grid_is_bounded_before_allocation():
 
     p = dryden_parameters(100.0, "light")
     # 1e9 s at 20 Hz: this allocated 149 GiB; now refused by its count, 2e10 samples
-    with pytest.raises(InputError, match=r"2e\+10 samples .* limit is 5e\+06"):
+    with pytest.raises(InputError, match=r"2e\+10 samples.* limit is 5e\+06"):
         dryden_samples(p, 40.0, 1e9, 20.0, np.random.default_rng(0))
     assert MAX_TURBULENCE_SAMPLES == 5_000_000
 
@@ -285,16 +334,16 @@ def test_the_turbulence_grid_is_bounded_before_allocation():
 
 
 class _ImpulseNoise:
-    """Stands in for np.random.Generator: each draw of noise, shape (burn-in + n, inputs), is
-    zero but for a unit impulse in one input on the first sample kept (row burn-in)."""
+    """Stands in for np.random.Generator: its one draw of noise, shape (n, 3) (row 0 for the
+    first state, row k for step k; column 0 the u filter's, 1 and 2 the w filter's), is zero but
+    for a unit impulse at (row, column)."""
 
-    def __init__(self, kept: int, column: int):
-        self.kept, self.column = kept, column
+    def __init__(self, row: int, column: int):
+        self.row, self.column = row, column
 
     def standard_normal(self, shape):
         out = np.zeros(shape)
-        if self.column < shape[1]:
-            out[shape[0] - self.kept, self.column] = 1.0
+        out[self.row, self.column] = 1.0
         return out
 
 
@@ -332,8 +381,9 @@ def dryden_gain_errors(altitude_m, intensity, airspeed_mps, rate_hz, sampler=dry
     """Largest relative errors of the generator against MIL-F-8785C, by hand.
 
     Returns {(component, check): error} for components "u", "w" and checks "variance" (r_0
-    against sigma^2), "lags" (r_m, m = 1..20, against R(m dt), relative to sigma^2) and
-    "spectrum" (S at five frequencies up to 0.45 fs against the folded Dryden spectrum).
+    against sigma^2), "lags" (r_m, m = 1..20, against R(m dt), relative to sigma^2),
+    "spectrum" (S at five frequencies up to 0.45 fs against the folded Dryden spectrum) and
+    "first" (the variance of the first sample against sigma^2: stationary from the start).
     """
     (sigma_u, sigma_w), (t_u, t_w) = _hand_dryden(altitude_m, intensity, airspeed_mps)
     dt = 1.0 / rate_hz
@@ -341,12 +391,13 @@ def dryden_gain_errors(altitude_m, intensity, airspeed_mps, rate_hz, sampler=dry
     n = math.ceil(duration_s * rate_hz) + 1
     params = dryden_parameters(altitude_m, intensity)
     responses = {"u": [], "w": []}
-    for column in (0, 1):  # the w filter has two noise inputs, the u filter one
-        times, u, w = sampler(params, airspeed_mps, duration_s, rate_hz, _ImpulseNoise(n, column))
+    first = {"u": [], "w": []}
+    for row, column in itertools.product((0, 1), range(3)):
+        times, u, w = sampler(params, airspeed_mps, duration_s, rate_hz, _ImpulseNoise(row, column))
         assert times.size == n
-        if column == 0:
-            responses["u"].append(u)
-        responses["w"].append(w)
+        target = first if row == 0 else responses
+        target["u"].append(u if row else u[:1])
+        target["w"].append(w if row else w[:1])
     lags = np.arange(1, 21)
     errors = {}
     f_hz = np.array([0.002, 0.02, 0.1, 0.25, 0.45]) * rate_hz
@@ -365,7 +416,28 @@ def dryden_gain_errors(altitude_m, intensity, airspeed_mps, rate_hz, sampler=dry
         errors[comp, "lags"] = float(np.max(np.abs(np.array(r[1:]) - r_hand)) / sigma**2)
         folded = _folded_dryden(comp, sigma, t_s, f_hz, rate_hz)
         errors[comp, "spectrum"] = float(np.max(np.abs(spectrum / folded - 1)))
+        errors[comp, "first"] = abs(float(np.sum(np.square(first[comp]))) / sigma**2 - 1)
     return errors
+
+
+def _batch_sampler(parameters, airspeed_mps, duration_s, rate_hz, rng):
+    """dryden_samples' signature, but from the batch generator dryden_gusts (no ramp) on the
+    grid k / rate_hz, for a batch of three aircraft whose second one draws from ``rng``."""
+    from gffsim.turbulence import dryden_gusts
+
+    grid = np.arange(math.ceil(duration_s * rate_hz) + 1) / rate_hz
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(np.random, "default_rng", lambda seed: rng if seed == 8 else _Zero())
+        gusts = dryden_gusts(
+            grid, airspeed_mps, parameters.altitude_m, parameters.intensity, [7, 8, 9], ramp_s=0.0
+        )
+    assert np.all(gusts[[0, 2]] == 0.0)
+    return grid, gusts[1, :, 0], gusts[1, :, 1]
+
+
+class _Zero:
+    def standard_normal(self, shape):
+        return np.zeros(shape)
 
 
 def _wind_sampler(parameters, airspeed_mps, duration_s, rate_hz, rng):
@@ -407,27 +479,32 @@ def test_the_wind_the_aircraft_flies_through_has_the_intensity_exactly():
     assert max(errors.values()) < 1e-9, errors
 
 
-@pytest.mark.parametrize("path", ["samples", "wind"])
+@pytest.mark.parametrize(("altitude_m", "intensity", "airspeed_mps", "rate_hz"), GAIN_CASES)
+def test_the_batch_generator_has_the_mil_f_8785c_intensity_exactly(
+    altitude_m, intensity, airspeed_mps, rate_hz
+):
+    errors = dryden_gain_errors(altitude_m, intensity, airspeed_mps, rate_hz, _batch_sampler)
+    assert max(errors.values()) < 1e-9, errors
+
+
+@pytest.mark.parametrize("path", ["samples", "wind", "batch"])
 @pytest.mark.parametrize("component", ["u", "w"])
 def test_the_exact_gain_check_catches_a_2_percent_intensity_error(monkeypatch, component, path):
     # the defect this check exists for: +2 % on one filter's output gain. Every check of that
     # component must see it (4 %: the variance goes as the gain squared); the other stays exact.
     from gffsim import turbulence
 
-    unpatched = turbulence._shaping_filters
-    index = {"u": 0, "w": 1}[component]
+    unpatched = turbulence._output_gains
 
-    def with_gain(parameters, airspeed_mps):
-        filters = unpatched(parameters, airspeed_mps)
-        a, b, c = filters[index]
-        filters[index] = (a, b, 1.02 * c)
-        return filters
+    def with_gain():
+        c_u, c_w = unpatched()
+        return (1.02 * c_u, c_w) if component == "u" else (c_u, 1.02 * c_w)
 
-    sampler = dryden_samples if path == "samples" else _wind_sampler
-    monkeypatch.setattr(turbulence, "_shaping_filters", with_gain)
+    sampler = {"samples": dryden_samples, "wind": _wind_sampler, "batch": _batch_sampler}[path]
+    monkeypatch.setattr(turbulence, "_output_gains", with_gain)
     errors = dryden_gain_errors(*GAIN_CASES[0], sampler=sampler)
     other = {"u": "w", "w": "u"}[component]
-    for check in ("variance", "lags", "spectrum"):
+    for check in ("variance", "lags", "spectrum", "first"):
         assert errors[component, check] > 0.03, (check, errors)  # 1.02^2 - 1 = 4.04 %
         assert errors[other, check] < 1e-9, (check, errors)
 

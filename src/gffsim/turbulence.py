@@ -18,10 +18,16 @@ outputs of the shaping filters
     H_w(s) = sigma_w sqrt(T_w) (1 + sqrt(3) T_w s) / (1 + T_w s)^2,   T = L / V,
 
 driven by unit-intensity white noise, discretised **exactly** (zero-order hold of the state
-transition and the Van Loan integral of the noise covariance), so the samples have the
-continuous process's covariance at every lag. A burn-in of 20 T makes the series stationary
-from its first sample. A cubic spline through the samples gives a smooth wind for the
-integrator.
+transition and the Van Loan integral of the noise covariance, in closed form), so the samples
+have the continuous process's covariance at every lag, on a uniform grid or any other. The
+first state is drawn from the filters' stationary covariance, so the series is stationary from
+its first sample (no burn-in).
+
+One generator serves a single run and a batch. :func:`dryden_samples` samples one aircraft's
+gusts at a fixed rate, and :func:`make_wind` puts a cubic spline through them, a smooth wind for
+the adaptive integrator (:class:`WindField`, evaluated at any array of times at once).
+:func:`dryden_gusts` gives N aircraft their gusts on the integration grid of the batched
+engine, each from its own seed, so aircraft i meets the same gusts alone or in any batch.
 
 A run that starts from a still-air trim can ramp the turbulence in: the field is multiplied by
 the raised cosine r(t) = (1 - cos(pi t / T_r)) / 2 for t < T_r and by 1 after, so it starts at 0
@@ -39,7 +45,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -55,10 +61,12 @@ __all__ = [
     "DiscreteGust",
     "DrydenParameters",
     "WindField",
+    "dryden_gusts",
     "dryden_parameters",
     "dryden_psd",
     "dryden_samples",
     "make_wind",
+    "turbulence_ramp",
     "turbulence_sample_count",
 ]
 
@@ -66,9 +74,9 @@ FOOT_M = 0.3048
 KNOT_MPS = 1852.0 / 3600.0
 INTENSITY_W20_MPS = {"light": 15 * KNOT_MPS, "moderate": 30 * KNOT_MPS, "severe": 45 * KNOT_MPS}
 LOW_ALTITUDE_RANGE_M = (10 * FOOT_M, 1000 * FOOT_M)
-BURN_IN_SCALES = 20.0
-# Samples per component, burn-in included. Each costs about 130 bytes at the peak (noise, the
-# filter outputs and the spline's coefficients), so the limit bounds the work near 650 MB.
+# Samples per component of one call (for a batch: aircraft times grid points). A single run's
+# sample costs about 130 bytes at the peak (noise, the filter outputs and the spline's
+# coefficients), a batch's about 48 (dryden_gusts), so the limit bounds the work near 650 MB.
 MAX_TURBULENCE_SAMPLES = 5_000_000
 
 
@@ -118,16 +126,14 @@ def dryden_parameters(altitude_m: float, intensity: str) -> DrydenParameters:
             f"altitude {altitude_m:g} m is outside the low-altitude Dryden model's range "
             f"{low:.2f} to {high:.1f} m (10 to 1000 ft)"
         )
-    h_ft = altitude_m / FOOT_M
-    factor = 0.177 + 0.000823 * h_ft
-    sigma_w = 0.1 * INTENSITY_W20_MPS[intensity]
+    length_u, length_w, sigma_u, sigma_w = _dryden_scales(np.array(altitude_m), intensity)
     return DrydenParameters(
         altitude_m=altitude_m,
         intensity=intensity,
-        length_u_m=h_ft / factor**1.2 * FOOT_M,
-        length_w_m=h_ft * FOOT_M,
-        sigma_u_mps=sigma_w / factor**0.4,
-        sigma_w_mps=sigma_w,
+        length_u_m=float(length_u),
+        length_w_m=float(length_w),
+        sigma_u_mps=float(sigma_u),
+        sigma_w_mps=float(sigma_w),
     )
 
 
@@ -164,51 +170,164 @@ def dryden_psd(
     return phi_u * per_hz, phi_w * per_hz
 
 
-def _shaping_filters(
-    parameters: DrydenParameters, airspeed_mps: float
-) -> list[tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
-    """(A, B, C) of H_u and H_w in controllable form, for unit-intensity white noise."""
-    tu = parameters.length_u_m / airspeed_mps
-    tw = parameters.length_w_m / airspeed_mps
-    filter_u = (
-        np.array([[-1 / tu]]),
-        np.array([[1.0]]),
-        np.array([[parameters.sigma_u_mps * math.sqrt(2 * tu) / tu]]),
-    )
-    gain_w = parameters.sigma_w_mps * math.sqrt(tw) / tw**2
-    filter_w = (
-        np.array([[0.0, 1.0], [-1 / tw**2, -2 / tw]]),
-        np.array([[0.0], [1.0]]),
-        gain_w * np.array([[1.0, math.sqrt(3) * tw]]),
-    )
-    return [filter_u, filter_w]
+# --- the shaping filters, nondimensional ------------------------------------------------------
+# In the time s = t / T each filter is the same for every aircraft, altitude and speed; only
+# its step r = dt / T and its output gain sigma differ. With unit white noise eta(s) (unit
+# white noise xi(t) in t is T^(-1/2) eta(s)) the states are
+#   u:  a' = -a + eta,                          u_g = sigma_u sqrt(2) a   (H_u, x = T^(1/2) a)
+#   w:  a1' = a2,  a2' = -a1 - 2 a2 + eta,      w_g = sigma_w (a1 + sqrt(3) a2)
+# (H_w in controllable form, x1 = T^(3/2) a1, x2 = T^(1/2) a2), so that
+#   sigma_u sqrt(2) / (1 + p) and sigma_w (1 + sqrt(3) p) / (1 + p)^2, p = T s,
+# are the forms of the module docstring. Over a step r the exact discretisation (zero-order hold
+# of the state transition and the Van Loan integral of the noise; Van Loan, IEEE TAC 23, 1978)
+# is, with I_k(r) = int_0^r s^k e^(-2 s) ds = k! 2^-(k+1) P(k+1, 2 r) (P the regularised lower
+# incomplete gamma function, which keeps its relative accuracy for small r):
+#   u:  Phi = e^-r,  Q = I_0;
+#   w:  Phi = e^-r [[1 + r, r], [-r, 1 - r]]  (A + 1 is nilpotent),
+#       Q = [[I_2, I_1 - I_2], [I_1 - I_2, I_0 - 2 I_1 + I_2]]  (e^(A s) B = e^-s [s, 1 - s]).
+# An infinitely long step from rest gives the stationary covariances, 1/2 and diag(1/4, 1/4):
+# the first sample is drawn from them, so the series is stationary from its first sample.
 
 
-def _exact_discrete(
-    a: NDArray[np.float64], b: NDArray[np.float64], dt: float
+def _dryden_scales(
+    altitude_m: NDArray[np.float64], intensity: str
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """L_u, L_w [m], sigma_u, sigma_w [m/s] at each altitude (MIL-F-8785C §3.7.3; unchecked)."""
+    h_ft = np.asarray(altitude_m, dtype=float) / FOOT_M
+    factor = 0.177 + 0.000823 * h_ft
+    sigma_w = np.full_like(h_ft, 0.1 * INTENSITY_W20_MPS[intensity])
+    return h_ft / factor**1.2 * FOOT_M, h_ft * FOOT_M, sigma_w / factor**0.4, sigma_w
+
+
+def _output_gains() -> tuple[float, NDArray[np.float64]]:
+    """C of the nondimensional u and w filters, per unit sigma: sqrt(2) and (1, sqrt(3))."""
+    return math.sqrt(2.0), np.array([1.0, math.sqrt(3.0)])
+
+
+def _transitions(
+    r_u: NDArray[np.float64], r_w: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Phi = e^(A dt) and Q = int_0^dt e^(A s) B B' e^(A' s) ds (Van Loan, IEEE TAC 23, 1978)."""
-    from scipy.linalg import expm
-
-    n = a.shape[0]
-    block = np.zeros((2 * n, 2 * n))
-    block[:n, :n], block[:n, n:], block[n:, n:] = -a, b @ b.T, a.T
-    van_loan = expm(block * dt)
-    phi = van_loan[n:, n:].T
-    q = phi @ van_loan[:n, n:]
-    return phi, 0.5 * (q + q.T)
+    """State transitions over steps r = dt / T: Phi_u (...) and Phi_w (..., 2, 2)."""
+    decay = np.exp(-r_w)
+    phi_w = np.empty((*np.shape(r_w), 2, 2))
+    phi_w[..., 0, 0] = decay * (1.0 + r_w)
+    phi_w[..., 0, 1] = decay * r_w
+    phi_w[..., 1, 0] = -decay * r_w
+    phi_w[..., 1, 1] = decay * (1.0 - r_w)
+    return np.exp(-r_u), phi_w
 
 
-def _slowest_time_s(a: NDArray[np.float64]) -> float:
-    """The slowest time constant of a stable filter matrix [s]."""
-    return -1.0 / float(np.max(np.linalg.eigvals(a).real))
+def _noise_factors(
+    r_u: NDArray[np.float64], r_w: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Square roots of the step noise covariances: sqrt(Q_u) (...) and the Cholesky factor of
+    Q_w (..., 2, 2), lower triangular (r = inf: the stationary covariances)."""
+    from scipy.special import gammainc
+
+    def integral(k: int, r: NDArray[np.float64]) -> NDArray[np.float64]:  # I_k(r), see above
+        return np.asarray(math.factorial(k) / 2.0 ** (k + 1) * gammainc(k + 1, 2.0 * r))
+
+    i0, i1, i2 = (integral(k, np.asarray(r_w, dtype=float)) for k in range(3))
+    q_w = np.empty((*np.shape(r_w), 2, 2))
+    q_w[..., 0, 0] = i2
+    q_w[..., 0, 1] = q_w[..., 1, 0] = i1 - i2
+    q_w[..., 1, 1] = i0 - 2.0 * i1 + i2
+    return np.sqrt(integral(0, np.asarray(r_u, dtype=float))), np.linalg.cholesky(q_w)
+
+
+def _scaled_noise(
+    noise: NDArray[np.float64],
+    l_u: NDArray[np.float64],
+    l_w: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]],
+) -> None:
+    """Turn unit normal draws e (3, N, n) into the state noise v = L e, in place: the first
+    sample into the stationary first state (L of an infinite step), samples k >= 1 into the
+    noise of step k, with sqrt(Q_u) ``l_u`` and the Cholesky factor's entries (0, 0), (1, 0)
+    and (1, 1) ``l_w`` of each step, each of shape (N, n - 1) or broadcastable to it."""
+
+    def scale(rows: slice, l_u: Any, l_00: Any, l_10: Any, l_11: Any) -> None:
+        noise[0, :, rows] *= l_u
+        noise[2, :, rows] = l_10 * noise[1, :, rows] + l_11 * noise[2, :, rows]
+        noise[1, :, rows] *= l_00
+
+    first_u, first_w = _noise_factors(np.array(np.inf), np.array(np.inf))
+    scale(slice(0, 1), first_u, first_w[0, 0], first_w[1, 0], first_w[1, 1])
+    if noise.shape[2] > 1:
+        scale(slice(1, None), l_u, *l_w)
+
+
+def _cholesky_entries(
+    l_w: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Entries (0, 0), (1, 0) and (1, 1) of lower-triangular factors (..., 2, 2)."""
+    return l_w[..., 0, 0], l_w[..., 1, 0], l_w[..., 1, 1]
+
+
+def _filtered(
+    grid_s: NDArray[np.float64],
+    time_u_s: NDArray[np.float64],
+    time_w_s: NDArray[np.float64],
+    noise: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Unit-sigma u_g and w_g (N, n) on ``grid_s`` from unit normal draws ``noise`` (3, N, n),
+    for filters of time constants T_u, T_w (N,) [s]. Overwrites ``noise``.
+
+    The recursion z_0 = v_0, z_k = Phi_k z_(k-1) + v_k (each v_k = L_k e_k) is run by
+    ``scipy.signal.lfilter`` on a uniform grid, once for each set of aircraft sharing T_u and T_w,
+    and by a loop over the steps, vectorised over the aircraft, on any other grid.
+    """
+    steps = np.diff(grid_s)
+    c_u, c_w = _output_gains()
+    if steps.size == 0 or np.ptp(steps) <= 1e-9 * steps.mean():  # uniform
+        from scipy.signal import lfilter
+
+        step = (grid_s[-1] - grid_s[0]) / steps.size if steps.size else 0.0
+        pairs, group = np.unique(np.column_stack((time_u_s, time_w_s)), axis=0, return_inverse=True)
+        group = group.ravel()
+        r_u, r_w = step / pairs[:, 0], step / pairs[:, 1]
+        phi_u, phi_w = _transitions(r_u, r_w)
+        gust_u = np.empty(noise.shape[1:])
+        gust_w = np.empty(noise.shape[1:])
+        for g in range(pairs.shape[0]):
+            mine = np.flatnonzero(group == g)
+            every = mine.size == noise.shape[1]
+            part = noise if every else noise[:, mine]
+            l_u, l_w = _noise_factors(r_u[g], r_w[g])
+            _scaled_noise(part, l_u, _cholesky_entries(l_w))
+            # Z = (I - Phi q^-1)^-1 V, so y = c . adj(I - Phi q^-1) V / det(I - Phi q^-1)
+            p = phi_w[g]
+            den = [1.0, -(p[0, 0] + p[1, 1]), p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]]
+            num_1 = [c_w[0], c_w[1] * p[1, 0] - c_w[0] * p[1, 1]]
+            num_2 = [c_w[1], c_w[0] * p[0, 1] - c_w[1] * p[0, 0]]
+            u = c_u * lfilter([1.0], [1.0, -phi_u[g]], part[0], axis=-1)
+            w = lfilter(num_1, den, part[1], axis=-1) + lfilter(num_2, den, part[2], axis=-1)
+            if every:
+                return u, w
+            gust_u[mine], gust_w[mine] = u, w
+        return gust_u, gust_w
+    # any grid: exact for each step length (the grid's few distinct steps share the work)
+    distinct, which = np.unique(steps, return_inverse=True)
+    r_u = distinct[:, None] / time_u_s[None, :]
+    r_w = distinct[:, None] / time_w_s[None, :]
+    l_u, l_w = _noise_factors(r_u, r_w)
+    entries = _cholesky_entries(l_w)
+    _scaled_noise(noise, l_u[which].T, tuple(e[which].T for e in entries))  # type: ignore[arg-type]
+    phi_u, phi_w = _transitions(r_u, r_w)
+    p_u, p_00, p_01 = phi_u, phi_w[..., 0, 0].copy(), phi_w[..., 0, 1].copy()
+    p_10, p_11 = phi_w[..., 1, 0].copy(), phi_w[..., 1, 1].copy()
+    a_u, a_1, a_2 = np.ascontiguousarray(noise.transpose(0, 2, 1))  # time first: rows are steps
+    for k, j in enumerate(which.tolist(), start=1):
+        a_u[k] += p_u[j] * a_u[k - 1]
+        a_1[k] += p_00[j] * a_1[k - 1] + p_01[j] * a_2[k - 1]
+        a_2[k] += p_10[j] * a_1[k - 1] + p_11[j] * a_2[k - 1]
+    return (c_u * a_u).T, (c_w[0] * a_1 + c_w[1] * a_2).T
 
 
 def turbulence_sample_count(
     parameters: DrydenParameters, airspeed_mps: float, duration_s: float, rate_hz: float
 ) -> float:
-    """Samples :func:`dryden_samples` draws per component, burn-in included (a float, to
-    compare with a limit before anything is allocated).
+    """Samples :func:`dryden_samples` draws per component (a float, to compare with a limit
+    before anything is allocated).
 
     Parameters
     ----------
@@ -224,12 +343,12 @@ def turbulence_sample_count(
     Returns
     -------
     float
-        ``duration * rate + 1`` plus the burn-in of the slowest filter, 20 T_u ``rate``.
+        ``duration * rate + 2``, at least the ``ceil(duration * rate) + 1`` samples drawn (the
+        first sample is stationary: there is no burn-in).
     """
     if not (math.isfinite(rate_hz) and rate_hz > 0 and math.isfinite(duration_s)):
         raise InputError(f"turbulence sample rate {rate_hz:g} Hz must be a positive number")
-    slowest_s = max(_slowest_time_s(a) for a, _, _ in _shaping_filters(parameters, airspeed_mps))
-    return (duration_s + BURN_IN_SCALES * slowest_s) * rate_hz + 2.0
+    return duration_s * rate_hz + 2.0
 
 
 def dryden_samples(
@@ -240,6 +359,9 @@ def dryden_samples(
     rng: np.random.Generator,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Stationary samples of u_g and w_g at ``rate_hz`` over [0, duration_s].
+
+    The same generator as :func:`dryden_gusts`: with ``rng = np.random.default_rng(seed)`` the
+    samples equal ``dryden_gusts`` of that seed on the grid ``k / rate_hz`` without a ramp.
 
     Parameters
     ----------
@@ -252,7 +374,7 @@ def dryden_samples(
     rate_hz
         Sample rate [Hz].
     rng
-        Random generator (seeded for reproducible turbulence).
+        Random generator (seeded for reproducible turbulence); one draw of shape (n, 3).
 
     Returns
     -------
@@ -264,27 +386,141 @@ def dryden_samples(
     count = turbulence_sample_count(parameters, airspeed_mps, duration_s, rate_hz)
     if count > MAX_TURBULENCE_SAMPLES:
         raise InputError(
-            f"turbulence over {duration_s:g} s at {rate_hz:g} Hz needs {count:.3g} samples "
-            f"(burn-in included); the limit is {MAX_TURBULENCE_SAMPLES:.3g}: shorten the run "
-            "or lower the turbulence sample rate"
+            f"turbulence over {duration_s:g} s at {rate_hz:g} Hz needs {count:.3g} samples; "
+            f"the limit is {MAX_TURBULENCE_SAMPLES:.3g}: shorten the run or lower the "
+            "turbulence sample rate"
         )
-    from scipy.signal import lfilter, ss2tf
-
-    dt = 1.0 / rate_hz
     n = math.ceil(duration_s * rate_hz) + 1
-    outputs = []
-    for a, b, c in _shaping_filters(parameters, airspeed_mps):
-        phi, q = _exact_discrete(a, b, dt)
-        burn = math.ceil(BURN_IN_SCALES * _slowest_time_s(a) * rate_hz)
-        noise = rng.standard_normal((n + burn, a.shape[0])) @ np.linalg.cholesky(q).T
-        # y_k = C x_k with x_{k+1} = Phi x_k + w_k: one linear filter per noise component
-        y = np.zeros(n + burn)
-        for j in range(a.shape[0]):
-            num, den = ss2tf(phi, np.eye(a.shape[0])[:, [j]], c, np.zeros((1, 1)))
-            y += lfilter(num[0], den, noise[:, j])
-        outputs.append(y[burn:])
-    times = np.arange(n, dtype=np.float64) * dt
-    return times, outputs[0], outputs[1]
+    times = np.arange(n, dtype=np.float64) / rate_hz
+    noise = np.ascontiguousarray(rng.standard_normal((n, 3)).T)[:, None, :]
+    u, w = _filtered(
+        times,
+        np.array([parameters.length_u_m / airspeed_mps]),
+        np.array([parameters.length_w_m / airspeed_mps]),
+        noise,
+    )
+    return times, parameters.sigma_u_mps * u[0], parameters.sigma_w_mps * w[0]
+
+
+def dryden_gusts(
+    grid_s: ArrayLike,
+    airspeed_mps: ArrayLike,
+    altitude_m: ArrayLike,
+    intensity: str,
+    seeds: ArrayLike,
+    ramp_s: float = 5.0,
+) -> NDArray[np.float64]:
+    """Dryden gusts of N aircraft on a time grid, each from its own seed.
+
+    The generator of :func:`dryden_samples` (the exact discretisation of MIL-F-8785C's shaping
+    filters, stationary from the first sample), run for N aircraft at once. Aircraft i's gusts
+    depend only on its own airspeed, altitude and seed (``np.random.default_rng(seed)``, i.e. a
+    Generator on ``SeedSequence(seed)``, one draw of shape ``(n, 3)``): it meets the same gusts
+    alone, in any batch and in any chunk of one. On any grid, uniform or not, the samples have
+    the continuous process's covariance at every pair of grid times.
+
+    Memory is the caller's: about 48 bytes per aircraft per grid point at the peak (the three
+    noise streams, filtered in place, and the two outputs), plus 72 bytes per aircraft per
+    distinct step length on a non-uniform grid. At most :data:`MAX_TURBULENCE_SAMPLES` aircraft
+    times grid points per call: split a larger batch into chunks.
+
+    Parameters
+    ----------
+    grid_s
+        Times [s], shape ``(n,)``, strictly increasing; the ramp-in is counted from t = 0.
+    airspeed_mps
+        Speed of each aircraft through its frozen field [m/s], shape ``(N,)`` or a scalar;
+        positive.
+    altitude_m
+        Altitude of each aircraft's turbulence model [m], ``(N,)`` or a scalar; 3.05 to
+        304.8 m (10 to 1000 ft).
+    intensity
+        ``"light"``, ``"moderate"`` or ``"severe"``, for every aircraft.
+    seeds
+        Turbulence seed of each aircraft, shape ``(N,)``, integers 0 or more.
+    ramp_s
+        Raised-cosine ramp-in T_r [s], 0 (none) or more: the gusts are multiplied by
+        :func:`turbulence_ramp` of the grid times.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(N, n, 2)``: u_g (body x, a tailwind positive) and w_g (body z, a downdraft
+        positive) [m/s].
+    """
+    grid = np.asarray(grid_s, dtype=float)
+    seed_list = np.asarray(seeds)
+    if seed_list.ndim != 1 or seed_list.size == 0:
+        raise InputError("seeds must be a list of one integer seed per aircraft")
+    if seed_list.dtype.kind not in "iu" or (seed_list.dtype.kind == "i" and seed_list.min() < 0):
+        raise InputError("seeds must be integers, 0 or more")
+    count = seed_list.size
+    if grid.ndim != 1 or grid.size == 0 or not np.all(np.isfinite(grid)):
+        raise InputError("the turbulence time grid must be a non-empty list of finite times [s]")
+    if np.any(np.diff(grid) <= 0):
+        raise InputError("the turbulence time grid must be strictly increasing")
+    if not (math.isfinite(ramp_s) and ramp_s >= 0):
+        raise InputError(f"turbulence ramp-in {ramp_s:g} s must be 0 or a positive number")
+    if intensity not in INTENSITY_W20_MPS:
+        raise InputError(f"turbulence intensity {intensity!r} must be light, moderate or severe")
+    try:
+        speed = np.broadcast_to(np.asarray(airspeed_mps, dtype=float), (count,))
+        height = np.broadcast_to(np.asarray(altitude_m, dtype=float), (count,))
+    except ValueError:
+        raise InputError(
+            f"airspeed_mps and altitude_m must be one value or one per aircraft ({count})"
+        ) from None
+    bad = np.flatnonzero(~(np.isfinite(speed) & (speed > 0)))
+    if bad.size:
+        raise InputError(
+            f"turbulence needs a positive airspeed: aircraft {bad[0]} has {speed[bad[0]]:g} m/s"
+        )
+    low, high = LOW_ALTITUDE_RANGE_M
+    bad = np.flatnonzero(~((height >= low) & (height <= high)))
+    if bad.size:
+        raise InputError(
+            f"altitude {height[bad[0]]:g} m of aircraft {bad[0]} is outside the low-altitude "
+            f"Dryden model's range {low:.2f} to {high:.1f} m (10 to 1000 ft)"
+        )
+    if float(count) * grid.size > MAX_TURBULENCE_SAMPLES:
+        raise InputError(
+            f"turbulence for {count} aircraft on {grid.size} grid times needs "
+            f"{float(count) * grid.size:.3g} samples; the limit is "
+            f"{MAX_TURBULENCE_SAMPLES:.3g} per call: split the aircraft into chunks"
+        )
+    noise = np.empty((3, count, grid.size))
+    for i, seed in enumerate(seed_list.tolist()):
+        noise[:, i, :] = np.random.default_rng(seed).standard_normal((grid.size, 3)).T
+    length_u, length_w, sigma_u, sigma_w = _dryden_scales(height, intensity)
+    u, w = _filtered(grid, length_u / speed, length_w / speed, noise)
+    del noise
+    gusts = np.empty((count, grid.size, 2))
+    ramp = turbulence_ramp(grid, ramp_s)
+    gusts[:, :, 0] = u * (sigma_u[:, None] * ramp[None, :])
+    gusts[:, :, 1] = w * (sigma_w[:, None] * ramp[None, :])
+    return gusts
+
+
+def turbulence_ramp(time_s: ArrayLike, ramp_s: float) -> NDArray[np.float64]:
+    """The ramp-in factor r(t) = (1 - cos(pi t / T_r)) / 2 before T_r, exactly 1 after [-].
+
+    Parameters
+    ----------
+    time_s
+        Times [s].
+    ramp_s
+        Ramp length T_r [s]; 0 or less for none (r = 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        r(t), 0 at t <= 0 and 1 from T_r on [-].
+    """
+    t = np.asarray(time_s, dtype=float)
+    if ramp_s <= 0:
+        return np.ones_like(t)
+    inside = 0.5 * (1.0 - np.cos(np.pi * np.clip(t, 0.0, ramp_s) / ramp_s))
+    return np.where(t < ramp_s, inside, 1.0)
 
 
 @dataclass(frozen=True)
@@ -374,18 +610,8 @@ class WindField:
         return u, w
 
     def ramp_factor(self, time_s: ArrayLike) -> NDArray[np.float64]:
-        """The ramp-in factor r(t) = (1 - cos(pi t / T_r)) / 2 before T_r, exactly 1 after [-].
-
-        Parameters
-        ----------
-        time_s
-            Times [s].
-        """
-        t = np.asarray(time_s, dtype=float)
-        if self.ramp_s <= 0:
-            return np.ones_like(t)
-        inside = 0.5 * (1.0 - np.cos(np.pi * np.clip(t, 0.0, self.ramp_s) / self.ramp_s))
-        return np.where(t < self.ramp_s, inside, 1.0)
+        """The ramp-in factor :func:`turbulence_ramp` of ``time_s`` [s], T_r = ``ramp_s`` [-]."""
+        return turbulence_ramp(time_s, self.ramp_s)
 
     @property
     def breakpoints_s(self) -> tuple[float, ...]:
