@@ -40,8 +40,8 @@ def test_fixed_start_sensitivities_solve_the_linear_variational_equations(gff14,
     # s(t) = int_0^t exp(A tau) d tau B: the top-right block of exp([[A, B], [0, 0]] t).
     ps = ParameterSet(["Cm0", "CL0", "CD0", "mass_kg", "inertia_yy_kgm2", "Cm_q_per_rad"])
     theta = ps.vector(gff14)
-    result = output_sensitivities(ps, gff14, theta, trim_40mps, 8.0)
-    assert result.dy_dtheta.shape == (801, 12, 6) and result.parameter_names == ps.names
+    result = output_sensitivities(ps, gff14, theta, trim_40mps, 8.0, history_every=4)
+    assert result.dy_dtheta.shape == (201, 12, 6) and result.parameter_names == ps.names
     x0, u0 = trim_40mps.state, trim_40mps.inputs
     a = central_jacobian(lambda x: longitudinal_derivatives(0.0, x, u0, gff14), x0)
     b = central_jacobian(
@@ -51,7 +51,12 @@ def test_fixed_start_sensitivities_solve_the_linear_variational_equations(gff14,
     block[:6, :6], block[:6, 6:] = a, b
     rows = [result.output_names.index(name) for name in STATES]
     got = result.dy_dtheta[:, rows, :]
-    want = np.array([expm(block * t)[:5, 6:] for t in result.time_s])
+    np.testing.assert_allclose(np.diff(result.time_s), 0.04, rtol=1e-9)
+    one_step = expm(block * 0.04)  # exp(M t_k) = exp(M 0.04)^k on the uniform samples
+    powers = [np.eye(12)]
+    for _ in result.time_s[1:]:
+        powers.append(powers[-1] @ one_step)
+    want = np.array([power[:5, 6:] for power in powers])
     scale = np.max(np.abs(want), axis=0)  # (outputs, parameters)
     moving = scale > 0
     error = np.max(np.abs(got - want), axis=0)
@@ -153,6 +158,38 @@ def test_central_differences_are_converged_and_of_second_order(gff14, trim_40mps
     assert np.all(forward_5 > central_5)
 
 
+def test_every_run_meets_the_same_gusts(gff14, trim_40mps):
+    # In still air from trim C_mq has no effect (q stays 0); in turbulence it damps the gust
+    # response. If the runs met different gusts, the differences would be gust / h, 1e6 times
+    # too large, and would change with the step; with the same gusts they converge.
+    ps = ParameterSet(["Cm_q_per_rad", "Cm0"])
+    theta = ps.vector(gff14)
+
+    def fly(relative_step, seed=3):
+        return output_sensitivities(
+            ps,
+            gff14,
+            theta,
+            trim_40mps,
+            6.0,
+            turbulence="moderate",
+            seed=seed,
+            relative_step=relative_step,
+            outputs=["alpha_rad", "pitch_rate_radps"],
+        )
+
+    fine, coarse = fly(1e-6), fly(1e-5)
+    damping = fine.of("alpha_rad", "Cm_q_per_rad")
+    assert 1e-4 < np.max(np.abs(damping)) < 1e-1  # rad per unit C_mq: small, not zero
+    np.testing.assert_allclose(
+        coarse.dy_dtheta, fine.dy_dtheta, rtol=0, atol=1e-5 * np.max(np.abs(fine.dy_dtheta))
+    )
+    other = fly(1e-6, seed=4).of("alpha_rad", "Cm_q_per_rad")
+    assert np.max(np.abs(other - damping)) > 0.1 * np.max(np.abs(damping))  # other gusts
+    relative = fine.relative()
+    np.testing.assert_array_equal(relative[:, 0, 0], damping * theta[0])
+
+
 def test_bad_requests_are_input_errors(gff14, trim_40mps):
     ps = ParameterSet(["Cm0", "CD0"])
     theta = ps.vector(gff14)
@@ -172,6 +209,8 @@ def test_bad_requests_are_input_errors(gff14, trim_40mps):
         output_sensitivities(
             ps, gff14, theta, trim_40mps.state, 1.0, base_inputs=trim_40mps.inputs, retrim=True
         )
+    with pytest.raises(InputError, match="turbulence needs a seed"):
+        output_sensitivities(ps, gff14, theta, trim_40mps, 1.0, turbulence="light")
     with pytest.raises(InputError, match="theta has shape"):
         output_sensitivities(ps, gff14, [theta, theta], trim_40mps, 1.0)
 

@@ -500,7 +500,8 @@ class BatchTrim:
         where the balance overflows at the alpha limits (:func:`trim` raises
         :class:`~gffsim.errors.NoSolutionError` there), shape ``(N,)``.
     message
-        ``""`` where ok, else the one-line message of that error, shape ``(N,)``.
+        ``""`` where ok, else the one-line message of that error, shape ``(N,)`` (an object
+        array of str: a fixed-width one would take 600 bytes a row).
     value, limit
         The value a failed trim would need and the limit it breaks [SI, rad], NaN where ok or
         unknown, shape ``(N,)``.
@@ -517,7 +518,7 @@ class BatchTrim:
     gamma_rad: NDArray[np.float64]
     ok: NDArray[np.bool_]
     reason: NDArray[np.str_]
-    message: NDArray[np.str_]
+    message: NDArray[np.object_]
     value: NDArray[np.float64]
     limit: NDArray[np.float64]
     alpha_rad: NDArray[np.float64]
