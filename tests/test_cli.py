@@ -988,3 +988,48 @@ def test_interpolation_is_only_for_a_file_and_a_short_file_warns(capsys, tmp_pat
     # linear: half-way between the samples at 0.5 s, 0.005 rad over the trim elevator
     rise = run_csv["elevator_rad"] - run_csv["elevator_rad"][0]
     assert rise[50] == pytest.approx(0.005, abs=1e-15) and rise[-1] == pytest.approx(0.01)
+
+
+def test_the_model_file_limits_are_the_ones_the_engine_and_servo_work_to(capsys, tmp_path):
+    """[propulsion] thrust_max_N and [controls] elevator limits drive --engine and --actuator.
+
+    By hand, with T_max = 200 N: the trim throttle is (T0 - 7) / 193, a +0.8 step commands
+    T0 + 0.8 x 193 = T0 + 154.4 N (above the 160 N of the stock file), reached through the
+    1.2 s spool lag; with the elevator limited to +-10 deg, a +20 deg step from the 8 deg trim
+    stops at +10 deg (the stock file's servo would go on to 25 deg).
+    """
+    model = tmp_path / "strong.toml"
+    text = GFF14_TEXT.replace("thrust_max_N = 160.0", "thrust_max_N = 200.0")
+    text = text.replace("elevator_min_deg = -25.0", "elevator_min_deg = -10.0")
+    text = text.replace("elevator_max_deg = 25.0", "elevator_max_deg = 10.0")
+    model.write_text(text, encoding="utf-8")
+    csv = tmp_path / "strong.csv"
+    command = (
+        f"{SIMULATE} --aircraft {model} --engine --throttle-maneuver step "
+        "--throttle-amplitude 0.8 --throttle-start 1"
+    )
+    code, _, err = run(capsys, *command.split(), "--out", str(csv))
+    assert code == 0, err
+    header, table = read_csv(csv)
+    t, thrust = table[:, 0], table[:, header.index("thrust_N")]
+    _, thrust_trim, _ = hand_trim(40.0, 100.0)
+    base = (thrust_trim - 7.0) / (200.0 - 7.0)
+    np.testing.assert_allclose(table[t < 1.0, header.index("throttle_cmd")], base, rtol=1e-9)
+    target = thrust_trim + 0.8 * 193.0
+    expected = np.where(
+        t < 1.0, thrust_trim, target - (target - thrust_trim) * np.exp(-(t - 1) / 1.2)
+    )
+    np.testing.assert_allclose(thrust, expected, rtol=1e-6)
+    assert thrust[-1] > 160.0
+    servo = tmp_path / "servo.csv"
+    command = (
+        "simulate --airspeed 40 --altitude 100 --duration 1 "
+        f"--aircraft {model} --actuator --maneuver step --amplitude-deg 20 --start 0.2"
+    )
+    code, _, err = run(capsys, *command.split(), "--out", str(servo))
+    assert code == 0, err
+    header, table = read_csv(servo)
+    elevator = table[:, header.index("elevator_rad")]
+    assert elevator.max() <= math.radians(10.0) + 1e-9
+    assert elevator[-1] == pytest.approx(math.radians(10.0), abs=math.radians(0.01))
+    assert table[-1, header.index("elevator_cmd_rad")] > math.radians(25.0)
