@@ -209,6 +209,11 @@ def test_bad_requests_are_input_errors(gff14, trim_40mps):
         output_sensitivities(
             ps, gff14, theta, trim_40mps.state, 1.0, base_inputs=trim_40mps.inputs, retrim=True
         )
+    # (5 runs x 12 outputs + 2 parameters x 12 outputs) x 3.6e6 samples x 8 B = 2.25 GiB
+    with pytest.raises(InputError, match=r"5 runs of 3\.6e\+06 samples need 2\.25 GiB"):
+        output_sensitivities(ps, gff14, theta, trim_40mps, 3600.0, step_s=1e-3)
+    with pytest.raises(InputError, match="duration_s = nan must be a positive number"):
+        output_sensitivities(ps, gff14, theta, trim_40mps, float("nan"))
     with pytest.raises(InputError, match="turbulence needs a seed"):
         output_sensitivities(ps, gff14, theta, trim_40mps, 1.0, turbulence="light")
     with pytest.raises(InputError, match="theta has shape"):

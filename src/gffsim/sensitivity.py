@@ -43,6 +43,7 @@ __all__ = ["SCHEMES", "Sensitivities", "output_sensitivities"]
 
 SCHEMES = ("central", "forward")
 RELATIVE_STEP_RANGE = (1e-10, 1e-2)  # relative finite-difference step [-]
+MAX_BYTES = 2**30  # the runs' histories and the sensitivities together [bytes]
 
 
 @dataclass(frozen=True)
@@ -261,11 +262,23 @@ def output_sensitivities(
             f"unknown output '{shown(unknown[0] if unknown else '')}'; the outputs are "
             f"{', '.join(OUTPUT_NAMES)}"
         )
+    for name, number in (("duration_s", duration_s), ("step_s", step_s)):
+        if not (np.isfinite(number) and number > 0):
+            raise InputError(f"{name} = {number:g} must be a positive number")
     point = parameter_set.check(theta)
     if point.ndim != 1:
         raise InputError(f"theta has shape {point.shape}; one point needs ({len(parameter_set)},)")
     h = _steps(parameter_set, point, relative_step, steps)
     thetas = _perturbed(parameter_set, point, h, scheme)
+    # every run keeps all outputs of every kept sample, then the differences: bound them first
+    samples = duration_s / step_s / max(int(history_every), 1) + 2
+    need = (thetas.shape[0] * len(OUTPUT_NAMES) + point.size * len(names)) * samples * 8.0
+    if need > MAX_BYTES:
+        raise InputError(
+            f"{thetas.shape[0]} runs of {samples:.3g} samples need {need / 2**30:.3g} GiB, more "
+            f"than {MAX_BYTES / 2**30:g} GiB: raise history_every, shorten the run or use "
+            "fewer parameters"
+        )
     batch = parameter_set.batch(base_aircraft, thetas)
     labels = ["the nominal model"] + [
         f"{name} {sign} its step"
