@@ -66,6 +66,7 @@ def test_stack_aircraft_refuses_aircraft_whose_engine_servo_or_sensors_differ(gf
 
 
 def test_stack_aircraft_keeps_the_hardware_when_every_aircraft_has_the_same(gff14):
+    from gffsim.errors import InputError
     from gffsim.sensors import DEFAULT_SENSORS
 
     fitted = gff14.replace(sensors=DEFAULT_SENSORS[:3])
@@ -74,5 +75,7 @@ def test_stack_aircraft_keeps_the_hardware_when_every_aircraft_has_the_same(gff1
     assert batch.sensors == DEFAULT_SENSORS[:3]
     # the limits stay the aircraft's, one per row
     np.testing.assert_array_equal(batch.thrust_max_N, [160.0, 200.0])
+    with pytest.raises(InputError, match="not a batch"):
+        batch.throttle_for_thrust(83.5)
     bare = stack_aircraft([gff14.replace(engine=None, actuator=None)] * 2)
     assert bare.engine is None and bare.actuator is None and bare.sensors == ()

@@ -196,10 +196,16 @@ class Aircraft:
         Raises
         ------
         InputError
-            If the aircraft has no engine model, or the thrust is outside its limits.
+            If the aircraft has no engine model or is a batch, or the thrust is outside its
+            limits.
         """
         if self.engine is None:
             raise InputError(f"aircraft '{shown(self.name)}' has no engine model, so no throttle")
+        if np.ndim(self.thrust_max_N) != 0 or np.ndim(self.thrust_idle_N) != 0:
+            raise InputError(
+                "throttle_for_thrust takes one aircraft, not a batch: use "
+                "engine.throttle_for_thrust(thrust_N, thrust_idle_N, thrust_max_N) per row"
+            )
         return self.engine.throttle_for_thrust(
             thrust_N, float(self.thrust_idle_N), float(self.thrust_max_N)
         )
