@@ -33,6 +33,10 @@ CORE = [
     "aero",
     "aircraft/model",
     "dynamics/longitudinal",
+    "dynamics/kernel",
+    "integrator",
+    "batch",
+    "_numba",
     "trim",
     "inputs",
     "simulate",
@@ -85,6 +89,8 @@ EDGE_METHODS: dict[str, dict[str, set[str]]] = {
         "TrimEnvelope.plot": {"gffsim.plotting"},
     },
     "analysis/linearize": {"LinearModel.to_control": {"control"}},
+    # the one compiled place: numba is imported only when a kernel is first needed
+    "_numba": {"available": {"numba"}, "compiled": {"numba"}},
 }
 
 

@@ -14,7 +14,6 @@ pay for it.
 from __future__ import annotations
 
 import hashlib
-import importlib
 import types
 from functools import cache
 from pathlib import Path
@@ -76,7 +75,14 @@ def compiled() -> types.SimpleNamespace:
     """
     import numba
 
-    modules = {name: importlib.import_module(name) for name, _, _ in _FUNCTIONS}
+    from gffsim import atmosphere, integrator
+    from gffsim.dynamics import kernel
+
+    modules = {
+        "gffsim.atmosphere": atmosphere,
+        "gffsim.dynamics.kernel": kernel,
+        "gffsim.integrator": integrator,
+    }
     digest = _digest(list(modules.values()))
     namespaces: dict[str, dict[str, Any]] = {
         name: {**vars(module), "prange": numba.prange} for name, module in modules.items()

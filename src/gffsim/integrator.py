@@ -93,6 +93,16 @@ def stage_times(
 
     An input is never read at a step's end, which may be the next switch: a held input so
     keeps the step's own value in all four stages.
+
+    Parameters
+    ----------
+    grid_s
+        Step ends [s], shape ``(n + 1,)``.
+
+    Returns
+    -------
+    tuple
+        Three arrays of shape ``(n,)`` [s].
     """
     starts, ends = grid_s[:-1], grid_s[1:]
     before_end = np.nextafter(ends, -np.inf)
@@ -367,6 +377,13 @@ def batch_loop_numpy(
 
     The loop runs over steps with arrays over aircraft; an aircraft that has stopped keeps its
     state, reductions and stop.
+
+    Parameters
+    ----------
+    params, z0, base, grid, commands, wind, windy, ground_m, min_airspeed_mps, slot, every
+        As for :func:`batch_loop`.
+    reductions, final, stop_code, stop_time, histories
+        Filled in, as by :func:`batch_loop`.
     """
     count = z0.shape[0]
     n = grid.shape[0] - 1

@@ -287,6 +287,25 @@ def limit_margins(z: Any, air: Any, ground_m: Any, min_airspeed_mps: Any, p: Any
     Ground contact (altitude), alpha above and below the model's validity range and the
     airspeed floor; alpha and airspeed are the air-relative values the aerodynamics see. A run
     may start exactly on a limit (small tolerances).
+
+    Parameters
+    ----------
+    z
+        State (see the module documentation).
+    air
+        Air-relative flow from :func:`flow`.
+    ground_m
+        Ground altitude [m].
+    min_airspeed_mps
+        Airspeed floor [m/s].
+    p
+        Parameters in :data:`PARAMETER_LAYOUT`.
+
+    Returns
+    -------
+    tuple
+        Altitude above the ground [m], alpha below its maximum and above its minimum [rad],
+        airspeed above the floor [m/s].
     """
     return (
         z[4] - ground_m + GROUND_TOLERANCE_M,
@@ -328,8 +347,23 @@ def rk4_step(
 ) -> Any:
     """One classical fourth-order Runge-Kutta step of the rigid aircraft.
 
-    ``elevator``, ``thrust``, ``gust_u`` and ``gust_w`` are triples: the value at the step's
-    start, its middle, and its end (or just before it, for a held input).
+    Parameters
+    ----------
+    z
+        State at the step's start (see the module documentation).
+    step_s
+        Step length h [s].
+    elevator, thrust
+        Elevator [rad] and thrust [N] at the step's start, middle, and just before its end
+        (three equal values for a held input).
+    gust_u, gust_w
+        Air-mass velocity along body x and z [m/s] at the step's start, middle and end.
+    windy
+        False for still air (the gusts are then not read).
+    mass_kg
+        Mass [kg].
+    p
+        Parameters in :data:`PARAMETER_LAYOUT`.
 
     Returns
     -------
