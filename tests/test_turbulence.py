@@ -520,3 +520,224 @@ def test_the_exact_gain_check_catches_a_2_percent_gain_in_the_wind_itself(monkey
     errors = dryden_gain_errors(*GAIN_CASES[0], sampler=_wind_sampler)
     assert min(errors["u", check] for check in ("variance", "lags", "spectrum")) > 0.03, errors
     assert max(errors["w", check] for check in ("variance", "lags", "spectrum")) < 1e-9, errors
+
+
+# --- the batch: N aircraft on the integration grid ----------------------------------------------
+
+
+def _generator_matrix(grid_s, airspeed_mps, altitude_m, intensity, patch):
+    """The batch generator's gusts as a linear map of its noise: fly a batch of 3 n identical
+    aircraft, each drawing a unit impulse at another (row, column) of the (n, 3) noise. Returns
+    G of shape (3 n, n, 2): the gusts are y = G' e for the stacked noise e, so their covariance
+    is G' G."""
+    from gffsim.turbulence import dryden_gusts
+
+    entries = list(itertools.product(range(len(grid_s)), range(3)))
+    patch.setattr(np.random, "default_rng", lambda seed: _ImpulseNoise(*entries[seed]))
+    seeds = np.arange(len(entries))
+    return dryden_gusts(grid_s, airspeed_mps, altitude_m, intensity, seeds, ramp_s=0.0)
+
+
+def _hand_covariances(grid_s, altitude_m, intensity, airspeed_mps):
+    """MIL-F-8785C's R_u and R_w at every pair of grid times, by hand."""
+    (sigma_u, sigma_w), (t_u, t_w) = _hand_dryden(altitude_m, intensity, airspeed_mps)
+    tau = np.abs(np.subtract.outer(grid_s, grid_s))
+    r_u = sigma_u**2 * np.exp(-tau / t_u)
+    r_w = sigma_w**2 * (1 - tau / (2 * t_w)) * np.exp(-tau / t_w)
+    return (r_u, sigma_u), (r_w, sigma_w)
+
+
+UNIFORM_GRID = np.arange(41) * 0.05
+# steps from 1e-7 s (a breakpoint just past a grid point) to 4 s (about 1.6 T_w), and repeats
+IRREGULAR_GRID = 0.3 + np.cumsum(
+    np.r_[0.0, 1e-7, 0.01, 0.01, 0.005, 0.005, np.random.default_rng(5).uniform(1e-4, 1.5, 30), 4.0]
+)
+
+
+@pytest.mark.parametrize("grid", [UNIFORM_GRID, IRREGULAR_GRID], ids=["uniform", "irregular"])
+@pytest.mark.parametrize(
+    ("altitude_m", "intensity", "airspeed_mps"), [(100.0, "moderate", 40.0), (20.0, "severe", 18.0)]
+)
+def test_batch_gusts_have_the_dryden_covariance_at_every_pair_of_grid_times(
+    monkeypatch, grid, altitude_m, intensity, airspeed_mps
+):
+    # exact, not statistical: the covariance of the generated gusts between any two grid times
+    # (the first sample included) equals MIL-F-8785C's R(tau) by hand, and u and w are
+    # uncorrelated; on the uniform grid through lfilter, on the irregular one step by step
+    g = _generator_matrix(grid, airspeed_mps, altitude_m, intensity, monkeypatch)
+    (r_u, sigma_u), (r_w, sigma_w) = _hand_covariances(grid, altitude_m, intensity, airspeed_mps)
+    assert np.max(np.abs(g[:, :, 0].T @ g[:, :, 0] - r_u)) < 1e-12 * sigma_u**2
+    assert np.max(np.abs(g[:, :, 1].T @ g[:, :, 1] - r_w)) < 1e-12 * sigma_w**2
+    assert np.max(np.abs(g[:, :, 0].T @ g[:, :, 1])) == 0.0
+
+
+@pytest.mark.parametrize("grid", [UNIFORM_GRID, IRREGULAR_GRID], ids=["uniform", "irregular"])
+@pytest.mark.parametrize("component", ["u", "w"])
+def test_the_batch_covariance_check_catches_a_2_percent_intensity_error(
+    monkeypatch, grid, component
+):
+    # the intensity itself 2 % high (sigma of MIL-F-8785C's table), in the scales every path
+    # reads: the covariance check of that component fails by 4 %, the other stays exact
+    from gffsim import turbulence
+
+    unpatched = turbulence._dryden_scales
+
+    def two_percent(altitude_m, intensity):
+        length_u, length_w, sigma_u, sigma_w = unpatched(altitude_m, intensity)
+        if component == "u":
+            return length_u, length_w, 1.02 * sigma_u, sigma_w
+        return length_u, length_w, sigma_u, 1.02 * sigma_w
+
+    monkeypatch.setattr(turbulence, "_dryden_scales", two_percent)
+    g = _generator_matrix(grid, 40.0, 100.0, "moderate", monkeypatch)
+    hand = dict(zip("uw", _hand_covariances(grid, 100.0, "moderate", 40.0), strict=True))
+    for index, name in enumerate("uw"):
+        r, sigma = hand[name]
+        error = np.max(np.abs(g[:, :, index].T @ g[:, :, index] - r)) / sigma**2
+        if name == component:
+            assert error > 0.03, error  # 1.02^2 - 1 = 4.04 % at lag 0
+        else:
+            assert error < 1e-12, error
+
+
+BATCH = {
+    "airspeed_mps": np.array([30.0, 40.0, 55.0, 40.0, 40.0, 22.0]),
+    "altitude_m": np.array([50.0, 100.0, 200.0, 100.0, 100.0, 10.0]),
+    "seeds": np.array([3, 1, 4, 1, 5, 2**40]),
+}
+RK4_GRID = np.arange(2001) * 0.01  # 20 s at 10 ms, the batched engine's grid
+STAGE_GRID = np.sort(np.r_[RK4_GRID, RK4_GRID[:-1] + 0.005, 1.2345])  # ends, middles, a switch
+
+
+@pytest.mark.parametrize("grid", [RK4_GRID, STAGE_GRID], ids=["uniform", "irregular"])
+def test_aircraft_i_alone_meets_row_i_of_the_batch_and_any_chunk(grid):
+    from gffsim.turbulence import dryden_gusts
+
+    batch = dryden_gusts(grid, intensity="moderate", **BATCH)
+    assert batch.shape == (6, grid.size, 2)
+    for i in range(6):
+        alone = dryden_gusts(
+            grid,
+            BATCH["airspeed_mps"][i],
+            BATCH["altitude_m"][i],
+            "moderate",
+            BATCH["seeds"][i : i + 1],
+        )
+        np.testing.assert_allclose(alone[0], batch[i], rtol=0, atol=1e-15)
+    chunk = {name: values[2:5] for name, values in BATCH.items()}
+    np.testing.assert_allclose(
+        dryden_gusts(grid, intensity="moderate", **chunk), batch[2:5], rtol=0, atol=1e-15
+    )
+    # aircraft 1 and 3 fly the same speed, height and seed: the same gusts; 4 another seed
+    np.testing.assert_array_equal(batch[1], batch[3])
+    assert np.abs(batch[1] - batch[4]).max() > 0.5
+
+
+def test_the_single_run_and_the_batch_are_one_generator():
+    # dryden_samples with default_rng(seed) (what make_wind draws) equals dryden_gusts of that
+    # seed on the same grid, bit for bit: one implementation of the filters
+    from gffsim.turbulence import dryden_gusts
+
+    parameters = dryden_parameters(100.0, "moderate")
+    times, u, w = dryden_samples(parameters, 40.0, 30.0, 20.0, np.random.default_rng(17))
+    gusts = dryden_gusts(times, 40.0, 100.0, "moderate", [17], ramp_s=0.0)
+    np.testing.assert_array_equal(gusts[0, :, 0], u)
+    np.testing.assert_array_equal(gusts[0, :, 1], w)
+
+
+def test_the_batch_ramp_is_the_raised_cosine_times_the_unramped_gusts():
+    from gffsim.turbulence import dryden_gusts
+
+    ramped = dryden_gusts(STAGE_GRID, intensity="light", ramp_s=5.0, **BATCH)
+    plain = dryden_gusts(STAGE_GRID, intensity="light", ramp_s=0.0, **BATCH)
+    by_hand = np.where(STAGE_GRID < 5.0, 0.5 * (1 - np.cos(np.pi * STAGE_GRID / 5.0)), 1.0)
+    np.testing.assert_allclose(ramped, by_hand[None, :, None] * plain, rtol=0, atol=1e-15)
+    after = STAGE_GRID >= 5.0
+    np.testing.assert_array_equal(ramped[:, after], plain[:, after])
+    assert np.all(ramped[:, 0] == 0.0) and np.abs(plain[:, 0]).min() > 0.0
+
+
+def test_independent_seeds_give_independent_stationary_gusts():
+    # statistics over 4000 aircraft (real seeds 0..3999): at t = 0, 1 and 20 s the ensemble
+    # variance is sigma^2 (the start is stationary) within 3 standard errors, sqrt(2/N) = 2.2 %
+    # each; neighbours in the batch are uncorrelated (|rho| < 3 / sqrt(N) = 0.047)
+    from gffsim.turbulence import dryden_gusts
+
+    count = 4000
+    grid = np.array([0.0, 1.0, 20.0])
+    gusts = dryden_gusts(grid, 40.0, 100.0, "moderate", np.arange(count), ramp_s=0.0)
+    (sigma_u, sigma_w), (t_u, _) = _hand_dryden(100.0, "moderate", 40.0)
+    tolerance = 3 * math.sqrt(2 / count)
+    for index, sigma in ((0, sigma_u), (1, sigma_w)):
+        values = gusts[:, :, index]
+        np.testing.assert_allclose(np.mean(values**2, axis=0) / sigma**2, 1.0, atol=tolerance)
+        assert abs(np.corrcoef(values[:-1, 0], values[1:, 0])[0, 1]) < 3 / math.sqrt(count)
+    # and the lag-1 s correlation across the ensemble is R(1 s) / sigma^2
+    rho_u = np.mean(gusts[:, 0, 0] * gusts[:, 1, 0]) / sigma_u**2
+    assert rho_u == pytest.approx(math.exp(-1.0 / t_u), abs=3 / math.sqrt(count))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"seeds": [1, -2, 3]}, "seeds must be integers, 0 or more"),
+        ({"seeds": [1.5, 2.0, 3.0]}, "seeds must be integers"),
+        ({"seeds": []}, "one integer seed per aircraft"),
+        ({"grid_s": [0.0, 0.1, 0.1]}, "strictly increasing"),
+        ({"grid_s": [0.0, math.nan]}, "finite times"),
+        ({"airspeed_mps": [40.0, 0.0, 40.0]}, "aircraft 1 has 0 m/s"),
+        ({"airspeed_mps": [40.0, 40.0]}, "one per aircraft \\(3\\)"),
+        ({"altitude_m": [100.0, 100.0, 400.0]}, "altitude 400 m of aircraft 2 is outside"),
+        ({"intensity": "violent"}, "light, moderate or severe"),
+        ({"ramp_s": -1.0}, "ramp-in -1 s"),
+    ],
+)
+def test_bad_batch_input_is_refused_naming_it(change, message):
+    from gffsim.turbulence import dryden_gusts
+
+    arguments = {
+        "grid_s": [0.0, 0.1, 0.2],
+        "airspeed_mps": 40.0,
+        "altitude_m": 100.0,
+        "intensity": "light",
+        "seeds": [1, 2, 3],
+        "ramp_s": 0.0,
+    }
+    with pytest.raises(InputError, match=message):
+        dryden_gusts(**(arguments | change))
+
+
+def test_the_batch_is_bounded_before_allocation(monkeypatch):
+    from gffsim import turbulence
+
+    # 10^6 aircraft on a 10^5-point grid would be 4.8 TB: refused by its count, at once
+    with pytest.raises(InputError, match=r"1000000 aircraft on 100000 grid times needs 1e\+11"):
+        turbulence.dryden_gusts(
+            np.arange(100_000) * 0.01, 40.0, 100.0, "light", np.arange(1_000_000)
+        )
+    # the limit is on aircraft times grid points, inclusive
+    monkeypatch.setattr(turbulence, "MAX_TURBULENCE_SAMPLES", 1000)
+    grid = np.arange(100) * 0.01
+    assert turbulence.dryden_gusts(grid, 40.0, 100.0, "light", np.arange(10)).shape == (10, 100, 2)
+    with pytest.raises(InputError, match=r"limit is 1e\+03 per call: split the aircraft"):
+        turbulence.dryden_gusts(np.arange(101) * 0.01, 40.0, 100.0, "light", np.arange(10))
+
+
+@pytest.mark.parametrize("grid", [RK4_GRID, STAGE_GRID], ids=["uniform", "irregular"])
+def test_the_batch_memory_is_what_the_docstring_says(grid):
+    # dryden_gusts documents 48 bytes per aircraft per grid point at the peak, plus 72 per
+    # distinct step on an irregular grid (STAGE_GRID has about 30 of 4000 steps distinct)
+    import tracemalloc
+
+    from gffsim.turbulence import dryden_gusts
+
+    count = 200
+    dryden_gusts(grid[:50], 40.0, 100.0, "light", np.arange(4))  # scipy loaded before
+    tracemalloc.start()
+    gusts = dryden_gusts(grid, np.linspace(30.0, 50.0, count), 100.0, "light", np.arange(count))
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    distinct = np.unique(np.diff(grid)).size
+    documented = count * (48 * grid.size + 72 * distinct * (distinct < grid.size - 1))
+    assert gusts.nbytes == 16 * count * grid.size
+    assert peak < 1.15 * documented, (peak / (count * grid.size), distinct)

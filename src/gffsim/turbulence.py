@@ -237,13 +237,13 @@ def _noise_factors(
 
 def _scaled_noise(
     noise: NDArray[np.float64],
-    l_u: NDArray[np.float64],
-    l_w: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]],
+    l_u: NDArray[np.float64] | None = None,
+    l_w: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> None:
     """Turn unit normal draws e (3, N, n) into the state noise v = L e, in place: the first
-    sample into the stationary first state (L of an infinite step), samples k >= 1 into the
-    noise of step k, with sqrt(Q_u) ``l_u`` and the Cholesky factor's entries (0, 0), (1, 0)
-    and (1, 1) ``l_w`` of each step, each of shape (N, n - 1) or broadcastable to it."""
+    sample into the stationary first state (L of an infinite step), samples k >= 1 (when the
+    factors are given) into the noise of step k, with sqrt(Q_u) ``l_u`` and the Cholesky
+    factor's entries (0, 0), (1, 0) and (1, 1) ``l_w`` of the step (broadcast over the rest)."""
 
     def scale(rows: slice, l_u: Any, l_00: Any, l_10: Any, l_11: Any) -> None:
         noise[0, :, rows] *= l_u
@@ -251,8 +251,8 @@ def _scaled_noise(
         noise[1, :, rows] *= l_00
 
     first_u, first_w = _noise_factors(np.array(np.inf), np.array(np.inf))
-    scale(slice(0, 1), first_u, first_w[0, 0], first_w[1, 0], first_w[1, 1])
-    if noise.shape[2] > 1:
+    scale(slice(0, 1), first_u, *_cholesky_entries(first_w))
+    if noise.shape[2] > 1 and l_u is not None and l_w is not None:
         scale(slice(1, None), l_u, *l_w)
 
 
@@ -309,18 +309,22 @@ def _filtered(
     distinct, which = np.unique(steps, return_inverse=True)
     r_u = distinct[:, None] / time_u_s[None, :]
     r_w = distinct[:, None] / time_w_s[None, :]
-    l_u, l_w = _noise_factors(r_u, r_w)
-    entries = _cholesky_entries(l_w)
-    _scaled_noise(noise, l_u[which].T, tuple(e[which].T for e in entries))  # type: ignore[arg-type]
     phi_u, phi_w = _transitions(r_u, r_w)
-    p_u, p_00, p_01 = phi_u, phi_w[..., 0, 0].copy(), phi_w[..., 0, 1].copy()
-    p_10, p_11 = phi_w[..., 1, 0].copy(), phi_w[..., 1, 1].copy()
-    a_u, a_1, a_2 = np.ascontiguousarray(noise.transpose(0, 2, 1))  # time first: rows are steps
+    l_u, l_w = _noise_factors(r_u, r_w)
+    p_00, p_01, p_10, p_11 = (phi_w[..., i, j].copy() for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
+    l_00, l_10, l_11 = (e.copy() for e in _cholesky_entries(l_w))
+    _scaled_noise(noise[:, :, :1])  # the first state; the steps' noise is scaled in the loop
+    z_u, z_1, z_2 = np.ascontiguousarray(noise.transpose(0, 2, 1))  # time first: a row a step
     for k, j in enumerate(which.tolist(), start=1):
-        a_u[k] += p_u[j] * a_u[k - 1]
-        a_1[k] += p_00[j] * a_1[k - 1] + p_01[j] * a_2[k - 1]
-        a_2[k] += p_10[j] * a_1[k - 1] + p_11[j] * a_2[k - 1]
-    return (c_u * a_u).T, (c_w[0] * a_1 + c_w[1] * a_2).T
+        e_1 = z_1[k].copy()  # z_k = Phi z_(k-1) + L e_k, e_k in the row it overwrites
+        z_u[k] = phi_u[j] * z_u[k - 1] + l_u[j] * z_u[k]
+        z_1[k] = p_00[j] * z_1[k - 1] + p_01[j] * z_2[k - 1] + l_00[j] * e_1
+        z_2[k] = p_10[j] * z_1[k - 1] + p_11[j] * z_2[k - 1] + l_10[j] * e_1 + l_11[j] * z_2[k]
+    np.multiply(z_u.T, c_u, out=noise[0])  # the outputs into the noise's place (N, n)
+    np.multiply(z_1.T, c_w[0], out=noise[1])
+    z_2 *= c_w[1]
+    noise[1] += z_2.T
+    return noise[0], noise[1]
 
 
 def turbulence_sample_count(
@@ -495,9 +499,9 @@ def dryden_gusts(
     u, w = _filtered(grid, length_u / speed, length_w / speed, noise)
     del noise
     gusts = np.empty((count, grid.size, 2))
-    ramp = turbulence_ramp(grid, ramp_s)
-    gusts[:, :, 0] = u * (sigma_u[:, None] * ramp[None, :])
-    gusts[:, :, 1] = w * (sigma_w[:, None] * ramp[None, :])
+    np.multiply(u, sigma_u[:, None], out=gusts[:, :, 0])
+    np.multiply(w, sigma_w[:, None], out=gusts[:, :, 1])
+    gusts *= turbulence_ramp(grid, ramp_s)[None, :, None]
     return gusts
 
 
