@@ -205,7 +205,7 @@ def test_provenance_stays_with_the_aircraft_and_out_of_theta(gff14):
     changed = ps.aircraft(gff14, theta)
     assert changed.name == gff14.name and changed.description == gff14.description
     assert dict(changed.sources) == dict(gff14.sources) and gff14.sources
-    assert changed.engine == gff14.engine and changed.actuator is gff14.actuator
+    assert changed.engine is gff14.engine and changed.actuator is gff14.actuator
     assert changed.sensors == gff14.sensors
     assert theta.dtype == np.float64 and theta.shape == (len(NAMES),)
     assert not {"name", "sources", "description"} & set(ps.names)

@@ -116,8 +116,6 @@ def test_engine_errors(p160, gff14, trim_40mps):
         p160.throttle_for_thrust(50.0, 160.0, 7.0)
     with pytest.raises(InputError, match="no engine model"):
         gff14.replace(engine=None).throttle_for_thrust(50.0)
-    with pytest.raises(InputError, match="belongs to no aircraft"):
-        dataclasses.replace(p160).throttle_for_thrust(50.0)
     with pytest.raises(InputError, match="throttle_increment, not a thrust input"):
         simulate(gff14, trim_40mps, 1.0, thrust=step(1.0, 0.5), setup=FlightTestSetup(engine=True))
     with pytest.raises(InputError, match="needs an engine"):

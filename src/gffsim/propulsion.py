@@ -100,10 +100,7 @@ class Engine:
         return np.asarray(thrust_idle_N + tau * (np.subtract(thrust_max_N, thrust_idle_N)))
 
     def throttle_for_thrust(
-        self,
-        thrust_N: float,
-        thrust_idle_N: float | None = None,
-        thrust_max_N: float | None = None,
+        self, thrust_N: float, thrust_idle_N: float, thrust_max_N: float
     ) -> float:
         """The throttle whose steady thrust is ``thrust_N`` (the inverse map) [-].
 
@@ -112,25 +109,14 @@ class Engine:
         thrust_N
             Thrust between idle and maximum [N].
         thrust_idle_N, thrust_max_N
-            The aircraft's idle and maximum thrust [N]. Omitted, they are read from the
-            aircraft this engine belongs to (``aircraft.engine``); prefer
-            :meth:`gffsim.aircraft.Aircraft.throttle_for_thrust`.
+            The aircraft's idle and maximum thrust [N]
+            (:meth:`gffsim.aircraft.Aircraft.throttle_for_thrust` passes them).
 
         Raises
         ------
         InputError
-            If the thrust is outside idle to maximum, or the limits are not ordered, or they
-            are omitted for an engine that belongs to no aircraft.
+            If the thrust is outside idle to maximum, or the limits are not ordered.
         """
-        if thrust_idle_N is None or thrust_max_N is None:
-            owner = self.__dict__.get("_aircraft")  # set by Aircraft: the limits' one owner
-            if owner is None:
-                raise InputError(
-                    f"engine {self.name!r} belongs to no aircraft: pass thrust_idle_N and "
-                    "thrust_max_N"
-                )
-            thrust_idle_N = float(owner.thrust_idle_N)
-            thrust_max_N = float(owner.thrust_max_N)
         _check_limits(thrust_idle_N, thrust_max_N)
         if not thrust_idle_N <= thrust_N <= thrust_max_N:
             raise InputError(

@@ -6,7 +6,6 @@ see :func:`stack_aircraft`); the equations of motion broadcast over them.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -136,14 +135,6 @@ class Aircraft:
     actuator: Actuator | None = None
     sensors: tuple[Sensor, ...] = ()
     sources: Mapping[str, str] = field(default_factory=dict, repr=False)
-
-    def __post_init__(self) -> None:
-        if self.engine is not None:
-            # the engine reads the thrust limits from the aircraft it belongs to (a reference
-            # to this aircraft, not a copy of its limits): a per-aircraft copy of the engine
-            installed = copy.copy(self.engine)
-            object.__setattr__(installed, "_aircraft", self)
-            object.__setattr__(self, "engine", installed)
 
     @property
     def aspect_ratio(self) -> float:
