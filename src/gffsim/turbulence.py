@@ -314,17 +314,28 @@ def _filtered(
     p_00, p_01, p_10, p_11 = (phi_w[..., i, j].copy() for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
     l_00, l_10, l_11 = (e.copy() for e in _cholesky_entries(l_w))
     _scaled_noise(noise[:, :, :1])  # the first state; the steps' noise is scaled in the loop
-    z_u, z_1, z_2 = np.ascontiguousarray(noise.transpose(0, 2, 1))  # time first: a row a step
+    z_u, z_1, z_2 = z = np.empty((3, grid_s.size, noise.shape[1]))  # time first: a row a step
+    for source, target in zip(noise, z, strict=True):
+        _transpose_into(source, target)
     for k, j in enumerate(which.tolist(), start=1):
         e_1 = z_1[k].copy()  # z_k = Phi z_(k-1) + L e_k, e_k in the row it overwrites
         z_u[k] = phi_u[j] * z_u[k - 1] + l_u[j] * z_u[k]
         z_1[k] = p_00[j] * z_1[k - 1] + p_01[j] * z_2[k - 1] + l_00[j] * e_1
         z_2[k] = p_10[j] * z_1[k - 1] + p_11[j] * z_2[k - 1] + l_10[j] * e_1 + l_11[j] * z_2[k]
-    np.multiply(z_u.T, c_u, out=noise[0])  # the outputs into the noise's place (N, n)
-    np.multiply(z_1.T, c_w[0], out=noise[1])
+    z_u *= c_u
+    z_1 *= c_w[0]
     z_2 *= c_w[1]
-    noise[1] += z_2.T
+    z_1 += z_2
+    _transpose_into(z_u, noise[0])  # the outputs into the noise's place (N, n)
+    _transpose_into(z_1, noise[1])
     return noise[0], noise[1]
+
+
+def _transpose_into(source: NDArray[np.float64], target: NDArray[np.float64]) -> None:
+    """``target[...] = source.T`` in blocks of 256 columns of the target (a plain transposed
+    copy of a (1024, 8000) array strides across pages and takes 6 times as long)."""
+    for start in range(0, target.shape[1], 256):
+        target[:, start : start + 256] = source[start : start + 256].T
 
 
 def turbulence_sample_count(
