@@ -30,7 +30,8 @@ def columns(n_flown=30, n_no_trim=5):
     rng = np.random.default_rng(1)
     n = n_flown + n_no_trim
     alpha = np.concatenate([rng.normal(0.1, 0.01, n_flown), np.full(n_no_trim, np.nan)])
-    reasons = ["completed"] * (n_flown - 3) + ["ground contact"] * 2 + ["alpha above range"]
+    reasons = ["completed"] * (n_flown - 3) + ["ground contact"] * 2
+    reasons += ["alpha above the model's validity range"]
     reasons += ["no trim: thrust_above_max"] * n_no_trim
     data = {name: alpha.copy() for name in ("alpha_min_rad", "theta_max_rad")}
     data.update(
@@ -62,8 +63,12 @@ def test_the_exceedance_bars_are_the_fractions_of_all_runs():
     figure = plot_exceedance(data, alpha_limits_rad=(-0.1, 0.28), title="t")
     bars = figure.axes[0]
     heights = [patch.get_height() for patch in bars.patches]
-    # alpha above range 1, alpha below 0, ground contact 2, airspeed collapsed 0, no trim 5
-    assert heights == pytest.approx([1 / 35, 0, 2 / 35, 0, 5 / 35])
+    # in the engine's order: ground contact 2, alpha above range 1, alpha below 0, airspeed
+    # collapsed 0, no trim 5
+    assert heights == pytest.approx([2 / 35, 1 / 35, 0, 0, 5 / 35])
+    labels = [label.get_text() for label in bars.get_xticklabels()]
+    assert labels == ["ground contact", "alpha above range", "alpha below range",
+                      "airspeed collapsed", "no trim"]  # fmt: skip
     nz = figure.axes[2].lines[0]
     # P(peak n_z > x) at the sorted values: 1 - k/n
     x, p = nz.get_xdata(), nz.get_ydata()

@@ -323,7 +323,7 @@ def _fly_chunks(
                 threads_per_worker=1,
                 processes=True,
                 dashboard_address=None,
-                silence_logs=logging.ERROR,
+                silence_logs=logging.CRITICAL,  # a failed chunk is raised here, once
             )
         except (OSError, RuntimeError, TimeoutError) as error:
             raise NoSolutionError(

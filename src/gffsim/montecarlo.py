@@ -744,8 +744,11 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
 
     n = stop - first
     dispersions = plan.dispersions
-    values = draw_values(dispersions, plan.master_seed, first, stop)
-    seeds = run_seeds(plan.master_seed, first, stop)
+    streams = [_run_streams(plan.master_seed, i) for i in range(first, stop)]
+    values = np.array([dispersions.draw(g) for g, _ in streams], dtype=np.float64).reshape(
+        n, len(dispersions.names)
+    )  # as draw_values and run_seeds give them, each stream made once
+    seeds = np.array([seed for _, seed in streams], dtype=np.int64)
     status = np.full(n, "flown", dtype=object)
     reason = np.full(n, "", dtype=object)
 
@@ -816,7 +819,8 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
     histories = np.zeros((0, 0, len(OUTPUT_NAMES)))
     history_length = np.zeros(0, dtype=np.int64)
     if flown.size:
-        flown_aircraft = _aircraft_rows(plan, values, flown)
+        same = flown.size == candidates.size  # then every candidate flies: reuse its batch
+        flown_aircraft = aircraft if same else _aircraft_rows(plan, values, flown)
         keep = [j for j, i in enumerate(flown) if first + i < plan.histories]
         result = simulate_batch(
             flown_aircraft,

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from gffsim.dynamics.kernel import STOP_REASONS
 from gffsim.plotting import save_figure
 
 if TYPE_CHECKING:
@@ -42,8 +43,8 @@ _FAN: tuple[tuple[str, str, float], ...] = (
     ("theta_rad", r"$\theta$ [deg]", _DEG),
     ("altitude_m", "altitude [m]", 1.0),
 )
-# the limits whose reaching stops a run (gffsim.batch.STOP_REASONS), as bars
-_STOPS = ("alpha above range", "alpha below range", "ground contact", "airspeed collapsed")
+# the limits whose reaching stops a run, as bars: the engine's stop reasons after "completed"
+_STOPS = STOP_REASONS[1:]
 
 
 def _figure(rows: int, cols: int, size_in: tuple[float, float]) -> Figure:
@@ -146,11 +147,12 @@ def plot_exceedance(
 ) -> Figure:
     """The probability of reaching each limit, and of exceeding each level of the reductions.
 
-    The first panel gives, for each limit that stops a run (alpha above or below the model's
-    range, ground contact, airspeed collapse) and for a missing trim, the fraction of all runs
-    that met it, with its 95 % Wilson interval. The others are empirical exceedance curves
-    P(peak alpha > x), P(peak n_z > x) and P(lowest altitude < x) over the runs flown, with the
-    limit drawn.
+    The first panel gives, for each limit that stops a run (ground contact, alpha above or below
+    the model's range, airspeed collapse), for a missing trim, and for the runs not flown for
+    another reason (an elevator limit, a draw outside its range) or that diverged, the fraction
+    of all runs, with its 95 % Wilson interval (Wilson 1927). The others are empirical
+    exceedance curves P(peak alpha > x), P(peak n_z > x) and P(lowest altitude < x) over the
+    runs flown, with the limit drawn.
 
     Parameters
     ----------
@@ -173,9 +175,15 @@ def plot_exceedance(
     bars, alpha_ax, nz_ax, height_ax = figure.axes
     reasons = np.asarray(columns["stop_reason"]).astype(str)
     n = reasons.size
-    labels = [*_STOPS, "no trim"]
+    labels = [r.replace(" the model's validity range", " range") for r in _STOPS]
     counts = [int(np.sum(reasons == r)) for r in _STOPS]
+    labels.append("no trim")
     counts.append(int(np.sum(np.char.startswith(reasons, "no trim"))))
+    no_trim = np.char.startswith(reasons, "no trim")
+    others = ~np.isin(reasons, STOP_REASONS) & ~no_trim
+    if others.any():  # not flown for another reason, or a flight that diverged
+        labels.append("other")
+        counts.append(int(np.sum(others)))
     probabilities = [c / n if n else 0.0 for c in counts]
     intervals = [wilson_interval(c, n) for c in counts]
     low = [p - lo for p, (lo, _) in zip(probabilities, intervals, strict=True)]
