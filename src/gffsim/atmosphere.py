@@ -147,6 +147,34 @@ def _density(altitude_m: Any) -> Any:
     return pressure / (GAS_CONSTANT_JPKGK * temperature)
 
 
+def _density_expansion(altitude_m: Any) -> Any:
+    """rho [kg/m^3] and the first two derivatives of ln(rho) with altitude [1/m, 1/m^2].
+
+    For the integrator's stages: within a step the altitude moves by centimetres, and
+    rho(h + d) = rho(h) exp(a d + b d^2 / 2) ~ rho (1 + a d + (a^2 + b) d^2 / 2) with an error of
+    order (a d)^3, 1e-15 for a metre (a is 1e-4/m). From eqs 23 and 33a/b: in the troposphere
+    ln(rho) = n ln(T) + const with n = -g0 / (L R) - 1, so d ln(rho)/dH = n L / T and
+    d2 ln(rho)/dH2 = -n L^2 / T^2; above it d ln(rho)/dH = -g0 / (R T_11). With dH/dh =
+    (r0 / (r0 + h))^2 (eq 18) and d2H/dh2 = -2 r0^2 / (r0 + h)^3.
+    """
+    geopotential = _geopotential(altitude_m)
+    below = geopotential < TROPOPAUSE_GEOPOTENTIAL_M
+    above = geopotential >= TROPOPAUSE_GEOPOTENTIAL_M
+    temperature = SEA_LEVEL_TEMPERATURE_K + LAPSE_RATE_KPM * np.minimum(
+        geopotential, TROPOPAUSE_GEOPOTENTIAL_M
+    )
+    exponent = -GRAVITY_MPS2 / (LAPSE_RATE_KPM * GAS_CONSTANT_JPKGK) - 1.0
+    slope_per_m = exponent * LAPSE_RATE_KPM / temperature
+    first_h = below * slope_per_m + above * (
+        -GRAVITY_MPS2 / (GAS_CONSTANT_JPKGK * TROPOPAUSE_TEMPERATURE_K)
+    )
+    second_h = below * (-slope_per_m * LAPSE_RATE_KPM / temperature)
+    ratio = EARTH_RADIUS_M / (EARTH_RADIUS_M + altitude_m)
+    dh = ratio * ratio  # dH/dh
+    d2h = -2.0 * dh / (EARTH_RADIUS_M + altitude_m)
+    return _density(altitude_m), first_h * dh, second_h * dh * dh + first_h * d2h
+
+
 def isa(altitude_m: ArrayLike) -> Atmosphere:
     """ISA 1976 properties from 0 to 20 km geometric altitude.
 

@@ -40,6 +40,7 @@ from gffsim.dynamics.kernel import (
     STOP_REASONS,
     flow,
     limit_margins,
+    local_density,
     observe,
     rk4_step,
 )
@@ -189,6 +190,7 @@ def path_loop(
     mass = p[P_MASS]
     gust_u = (0.0, 0.0, 0.0)
     gust_w = (0.0, 0.0, 0.0)
+    density = local_density(z[4])
     for k in range(n):
         step = grid[k + 1] - grid[k]
         elevator = (
@@ -204,7 +206,10 @@ def path_loop(
         if windy:
             gust_u = (wind[2 * k, 0], wind[2 * k + 1, 0], wind[2 * k + 2, 0])
             gust_w = (wind[2 * k, 1], wind[2 * k + 1, 1], wind[2 * k + 2, 1])
-        z, k1, k2, k3, k4 = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, p)
+        z, k1, k2, k3, k4 = rk4_step(
+            z, step, elevator, thrust, gust_u, gust_w, windy, mass, density, p
+        )
+        density = local_density(z[4])
         total = 0.0
         for j in range(6):
             states[k + 1, j] = z[j]
@@ -288,12 +293,14 @@ def batch_loop(
             gust_w = (wind[w, 0, 1], 0.0, 0.0)
         air = flow(z, gust_u[0], gust_w[0], windy)
         elevator_base, thrust_base = base[i, 0], base[i, 1]
+        density = local_density(z[4])
         y = observe(
             z,
             air,
             elevator_base + commands[c, 0, 0, 0],
             thrust_base + commands[c, 0, 0, 1],
             mass,
+            density[0],
             p,
         )
         high = y
@@ -320,7 +327,9 @@ def batch_loop(
             if windy:
                 gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
                 gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
-            z_new, _, _, _, _ = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, p)
+            z_new, _, _, _, _ = rk4_step(
+                z, step, elevator, thrust, gust_u, gust_w, windy, mass, density, p
+            )
             total = 0.0
             for j in range(6):
                 total += z_new[j]
@@ -329,8 +338,9 @@ def batch_loop(
                 t_stop = grid[k]
                 break
             z = z_new
+            density = local_density(z[4])
             air = flow(z, gust_u[2], gust_w[2], windy)
-            y = observe(z, air, elevator[2], thrust[2], mass, p)
+            y = observe(z, air, elevator[2], thrust[2], mass, density[0], p)
             high, low = _extremes(high, low, y)
             if row >= 0 and (k + 1) % every == 0:
                 for j in range(_OUTPUTS):
@@ -399,6 +409,7 @@ def batch_loop_numpy(
     gust_w0 = pick(wind, 0, 1) if windy else zero
     air = flow(z, gust_u0, gust_w0, windy)
     elevator_base, thrust_base = base[:, 0], base[:, 1]
+    density = local_density(z[4])
     y = np.stack(
         np.broadcast_arrays(
             *observe(
@@ -407,6 +418,7 @@ def batch_loop_numpy(
                 elevator_base + pick(commands, 0, 0, 0),
                 thrust_base + pick(commands, 0, 0, 1),
                 mass,
+                density[0],
                 p,
             )
         )
@@ -431,14 +443,17 @@ def batch_loop_numpy(
                 gust_w = tuple(pick(wind, 2 * k + s, 1) for s in range(3))
             else:
                 gust_u = gust_w = (0.0, 0.0, 0.0)
-            z_new = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, p)[0]
+            z_new = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, density, p)[0]
             finite = np.isfinite(sum(z_new))
             diverged = active & ~finite
             code[diverged], t_stop[diverged] = DIVERGED, grid[k]
             active &= finite
             z = tuple(np.where(active, new, old) for new, old in zip(z_new, z, strict=True))
+            density = local_density(z[4])
             air = flow(z, gust_u[2], gust_w[2], windy)
-            y = np.stack(np.broadcast_arrays(*observe(z, air, elevator[2], thrust[2], mass, p)))
+            y = np.stack(
+                np.broadcast_arrays(*observe(z, air, elevator[2], thrust[2], mass, density[0], p))
+            )
             highest = np.where(active & (y > highest), y, highest)
             lowest = np.where(active & (y < lowest), y, lowest)
             if rows.size and (k + 1) % every == 0:

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from gffsim.atmosphere import GRAVITY_MPS2, _density
+from gffsim.atmosphere import GRAVITY_MPS2, _density_expansion
 
 if TYPE_CHECKING:
     from gffsim.aircraft.model import Aircraft
@@ -44,6 +44,7 @@ __all__ = [
     "air_relative",
     "kernel_parameters",
     "limit_margins",
+    "local_density",
     "observe",
     "rigid_rates",
     "rk4_step",
@@ -179,7 +180,9 @@ def still_air(airspeed_mps: Any, alpha_rad: Any) -> Any:
     return airspeed_mps, alpha_rad, np.cos(alpha_rad), np.sin(alpha_rad)
 
 
-def body_loads(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, p: Any) -> Any:
+def body_loads(
+    z: Any, air: Any, elevator_rad: Any, thrust_N: Any, density_kgpm3: Any, p: Any
+) -> Any:
     """Force along body x and z [N] (aerodynamic plus thrust) and pitching moment [N m].
 
     C_L = C_L0 + C_La alpha_air (eq 18); C_D = C_D0 + k C_L^2 (eq 17);
@@ -188,7 +191,7 @@ def body_loads(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, p: Any) -> An
     and opposite to the air-relative velocity.
     """
     air_speed, air_alpha, cos_air, sin_air = air[0], air[1], air[2], air[3]
-    qs = 0.5 * _density(z[4]) * air_speed * air_speed * p[P_AREA]  # eq 15
+    qs = 0.5 * density_kgpm3 * air_speed * air_speed * p[P_AREA]  # eq 15
     cl = p[P_CL0] + p[P_CL_ALPHA] * air_alpha  # eq 18
     cd = p[P_CD0] + p[P_INDUCED] * cl * cl  # eq 17
     cm = (  # eq 19, with the damping term D of eq 16 folded in
@@ -204,7 +207,9 @@ def body_loads(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, p: Any) -> An
     return force_x, force_z, moment
 
 
-def rigid_rates(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, p: Any) -> Any:
+def rigid_rates(
+    z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, density_kgpm3: Any, p: Any
+) -> Any:
     """State derivatives of COB-2021-1010 eqs 9-14, as a tuple of six.
 
     The body-axis force is projected on the axes of the inertial velocity: along it for eq 9,
@@ -220,6 +225,8 @@ def rigid_rates(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any
         Elevator deflection [rad] and thrust [N] acting on the airframe.
     mass_kg
         Mass [kg].
+    density_kgpm3
+        Air density at the state's altitude [kg/m^3].
     p
         Parameters in :data:`PARAMETER_LAYOUT`.
 
@@ -230,7 +237,7 @@ def rigid_rates(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any
         dx/dt [m/s].
     """
     airspeed, alpha, theta, pitch_rate = z[0], z[1], z[2], z[3]
-    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, p)
+    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, density_kgpm3, p)
     cos_alpha, sin_alpha = np.cos(alpha), np.sin(alpha)
     along = force_x * cos_alpha + force_z * sin_alpha  # thrust cos(alpha) - drag, still air
     normal = force_z * cos_alpha - force_x * sin_alpha  # -thrust sin(alpha) - lift, still air
@@ -246,7 +253,9 @@ def rigid_rates(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any
     )
 
 
-def observe(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, p: Any) -> Any:
+def observe(
+    z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, density_kgpm3: Any, p: Any
+) -> Any:
     """The outputs y = h(t, x, u, theta) of :data:`OUTPUT_NAMES`, as a tuple of twelve.
 
     a_x and a_z are the specific force along body x and z (what body-axis accelerometers at the
@@ -254,7 +263,7 @@ def observe(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, p:
 
     Parameters
     ----------
-    z, air, elevator_rad, thrust_N, mass_kg, p
+    z, air, elevator_rad, thrust_N, mass_kg, density_kgpm3, p
         As for :func:`rigid_rates`.
 
     Returns
@@ -263,7 +272,7 @@ def observe(z: Any, air: Any, elevator_rad: Any, thrust_N: Any, mass_kg: Any, p:
         V, alpha, theta, q, h, n_z, a_x, a_z, qdot, gamma, V_air, alpha_air (units of
         :data:`OUTPUT_UNITS`).
     """
-    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, p)
+    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, density_kgpm3, p)
     accel_z = force_z / mass_kg
     return (
         z[0],
@@ -343,6 +352,7 @@ def rk4_step(
     gust_w: Any,
     windy: bool,
     mass_kg: Any,
+    density: Any,
     p: Any,
 ) -> Any:
     """One classical fourth-order Runge-Kutta step of the rigid aircraft.
@@ -362,6 +372,10 @@ def rk4_step(
         False for still air (the gusts are then not read).
     mass_kg
         Mass [kg].
+    density
+        ``gffsim.atmosphere._density_expansion`` at the step's start altitude: the density
+        [kg/m^3] and the derivatives of its logarithm [1/m, 1/m^2], from which each stage's
+        density follows (to 1e-15) without evaluating the atmosphere again.
     p
         Parameters in :data:`PARAMETER_LAYOUT`.
 
@@ -371,13 +385,44 @@ def rk4_step(
         The new state and the four stage derivatives ``(z_new, k1, k2, k3, k4)``.
     """
     half = 0.5 * step_s
-    k1 = rigid_rates(z, flow(z, gust_u[0], gust_w[0], windy), elevator[0], thrust[0], mass_kg, p)
+    rho, first, second = density[0], density[1], density[2]
+    curve = 0.5 * (first * first + second)
+    k1 = rigid_rates(
+        z, flow(z, gust_u[0], gust_w[0], windy), elevator[0], thrust[0], mass_kg, rho, p
+    )
     z2 = _shifted(z, half, k1)
-    k2 = rigid_rates(z2, flow(z2, gust_u[1], gust_w[1], windy), elevator[1], thrust[1], mass_kg, p)
+    rise = z2[4] - z[4]
+    k2 = rigid_rates(
+        z2,
+        flow(z2, gust_u[1], gust_w[1], windy),
+        elevator[1],
+        thrust[1],
+        mass_kg,
+        rho * (1.0 + rise * (first + curve * rise)),
+        p,
+    )
     z3 = _shifted(z, half, k2)
-    k3 = rigid_rates(z3, flow(z3, gust_u[1], gust_w[1], windy), elevator[1], thrust[1], mass_kg, p)
+    rise = z3[4] - z[4]
+    k3 = rigid_rates(
+        z3,
+        flow(z3, gust_u[1], gust_w[1], windy),
+        elevator[1],
+        thrust[1],
+        mass_kg,
+        rho * (1.0 + rise * (first + curve * rise)),
+        p,
+    )
     z4 = _shifted(z, step_s, k3)
-    k4 = rigid_rates(z4, flow(z4, gust_u[2], gust_w[2], windy), elevator[2], thrust[2], mass_kg, p)
+    rise = z4[4] - z[4]
+    k4 = rigid_rates(
+        z4,
+        flow(z4, gust_u[2], gust_w[2], windy),
+        elevator[2],
+        thrust[2],
+        mass_kg,
+        rho * (1.0 + rise * (first + curve * rise)),
+        p,
+    )
     sixth = step_s / 6.0
     z_new = (
         z[0] + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
@@ -388,3 +433,19 @@ def rk4_step(
         z[5] + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]),
     )
     return z_new, k1, k2, k3, k4
+
+
+def local_density(altitude_m: Any) -> Any:
+    """The atmosphere at an altitude as the RK4 step needs it (see :func:`rk4_step`).
+
+    Parameters
+    ----------
+    altitude_m
+        Geometric altitude [m], a float or an array.
+
+    Returns
+    -------
+    tuple
+        Density [kg/m^3], d ln(rho)/dh [1/m], d2 ln(rho)/dh2 [1/m^2].
+    """
+    return _density_expansion(altitude_m)

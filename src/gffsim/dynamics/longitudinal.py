@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gffsim.aircraft.model import AeroDerivatives, Aircraft
+from gffsim.atmosphere import _density
 from gffsim.dynamics.kernel import (
     OUTPUT_NAMES,
     P_MASS,
@@ -157,7 +158,8 @@ def longitudinal_derivatives(
     z, air, elevator, thrust, mass, p = _kernel_inputs(
         x, u, aircraft, gust_u_mps, gust_w_mps, mass_kg
     )
-    return _stack_last(*rigid_rates(z, air, elevator, thrust, mass, p))
+    density = _density(z[State.ALTITUDE])
+    return _stack_last(*rigid_rates(z, air, elevator, thrust, mass, density, p))
 
 
 def observations(
@@ -198,7 +200,8 @@ def observations(
     z, air, elevator, thrust, mass, p = _kernel_inputs(
         x, u, aircraft, gust_u_mps, gust_w_mps, mass_kg
     )
-    values = np.broadcast_arrays(*observe(z, air, elevator, thrust, mass, p))
+    density = _density(z[State.ALTITUDE])
+    values = np.broadcast_arrays(*observe(z, air, elevator, thrust, mass, density, p))
     return {name: np.asarray(v, dtype=float) for name, v in zip(OUTPUT_NAMES, values, strict=True)}
 
 
