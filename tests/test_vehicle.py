@@ -63,7 +63,7 @@ def test_the_setup_switches_the_aircraft_hardware_on_and_refuses_hardware_of_its
         ("actuator", gff14.actuator),
         ("sensors", DEFAULT_SENSORS),
     ):
-        with pytest.raises(InputError, match=rf"^FlightTestSetup: {keyword} switches .* True or"):
+        with pytest.raises(InputError, match=rf"^FlightTestSetup: {keyword} takes True or False"):
             FlightTestSetup(**{keyword: value})
         with pytest.raises(InputError, match=rf"aircraft\.replace\({keyword}=\.\.\.\)"):
             FlightTestSetup(**{keyword: value})

@@ -45,10 +45,11 @@ TURBULENCE_RAMP_RANGE_S = (0.0, 600.0)
 TURBULENCE_RATE_RANGE_HZ = (0.1, 1000.0)
 
 
+# the hardware a setup switches on, and the model-file table the aircraft reads it from
 _SWITCHES = {
-    "engine": "the engine model (the aircraft's, from the [engine] table of its model file)",
-    "actuator": "the elevator servo (the aircraft's, from the [actuator] table of its model file)",
-    "sensors": "the sensors (the aircraft's [sensors.*] tables, or the default suite)",
+    "engine": ("engine model is", "[engine]"),
+    "actuator": ("elevator servo is", "[actuator]"),
+    "sensors": ("sensors are", "[sensors.*]"),
 }
 
 
@@ -134,18 +135,19 @@ class FlightTestSetup:
     turbulence_ramp_s: float = DEFAULT_TURBULENCE_RAMP_S
 
     def __post_init__(self) -> None:
-        for name, what in (*_SWITCHES.items(), ("burn_fuel", "fuel burn")):
+        for name in (*_SWITCHES, "burn_fuel"):
             value = getattr(self, name)
             if not isinstance(value, bool | np.bool_):
-                hint = (
-                    f"; {what} comes from the aircraft: to fly other hardware, use "
-                    f"aircraft.replace({name}=...)"
-                    if name in _SWITCHES
-                    else ""
-                )
+                hint = ""
+                if name in _SWITCHES:
+                    what, table = _SWITCHES[name]
+                    hint = (
+                        f": the {what} the aircraft's (its model file's {table}); to fly "
+                        f"others, use aircraft.replace({name}=...)"
+                    )
                 raise InputError(
-                    f"FlightTestSetup: {name} switches {what} on or off and takes True or "
-                    f"False, not {type(value).__name__}{hint}"
+                    f"FlightTestSetup: {name} takes True or False, not {type(value).__name__}"
+                    + hint
                 )
             object.__setattr__(self, name, bool(value))
         if self.burn_fuel and not self.engine:
