@@ -255,3 +255,15 @@ def test_an_unreachable_scheduler_is_one_line(tmp_path, capsys, monkeypatch):
     )
     assert code == 2 and "--scheduler tcp://127.0.0.1:9: cannot connect" in err
     assert err.count("\n") == 1
+
+
+def test_a_terminal_gets_a_progress_bar_with_runs_per_second(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    code, _, err = run(capsys, *BASE, "--no-plots", "--out", str(tmp_path / "mc"))
+    assert code == 0
+    assert "23/23" in err and "runs/s" in err and "ETA" in err
+
+
+def test_without_a_terminal_there_is_no_progress_output(tmp_path, capsys):
+    code, _, err = run(capsys, *BASE, "--no-plots", "--out", str(tmp_path / "mc"))
+    assert code == 0 and err == ""

@@ -335,3 +335,18 @@ def test_the_spread_of_the_short_period_frequency_matches_the_linearised_predict
     assert abs(drawn / sigma - 1) < 4 / math.sqrt(2 * (runs - 1))
     assert omegas.std(ddof=1) == pytest.approx(abs(slope) * drawn, rel=0.005)
     assert abs(omegas.std(ddof=1) / (abs(slope) * sigma) - 1) < 4 / math.sqrt(2 * (runs - 1))
+
+
+def test_turbulence_differs_run_by_run_and_not_with_the_chunking(gff14):
+    """No dispersion but turbulence: identical aircraft, so every difference between runs is
+    their own gusts, from their own seeds; a run meets the same gusts in any chunk."""
+    p = plan(gff14, "CD0=normal:0.025:0", turbulence="moderate", duration_s=3.0, runs=6)
+    whole = fly_chunk(p, 0, 6)
+    parts = [fly_chunk(p, 0, 1), fly_chunk(p, 1, 6)]
+    alpha = whole.columns["alpha_max_rad"]
+    assert np.array_equal(alpha, np.concatenate([part.columns["alpha_max_rad"] for part in parts]))
+    assert np.unique(alpha).size == 6  # six seeds, six flights
+    still = fly_chunk(plan(gff14, "CD0=normal:0.025:0", duration_s=3.0, runs=6), 0, 6)
+    assert np.unique(still.columns["alpha_max_rad"]).size == 1
+    # the ramp-in starts each run in still air at its trim: the peaks lie above it
+    assert np.all(alpha > still.columns["alpha_max_rad"][0])
