@@ -31,6 +31,12 @@ _SOURCES: dict[str, str] = {
     "load_aircraft": "gffsim.aircraft",
     "parse_aircraft": "gffsim.aircraft",
     "stack_aircraft": "gffsim.aircraft",
+    "BatchResult": "gffsim.batch",
+    "simulate_batch": "gffsim.batch",
+    "ParameterSet": "gffsim.parameters",
+    "Sensitivities": "gffsim.sensitivity",
+    "output_sensitivities": "gffsim.sensitivity",
+    "Sampled": "gffsim.inputs",
     "Atmosphere": "gffsim.atmosphere",
     "isa": "gffsim.atmosphere",
     "Input": "gffsim.dynamics",
@@ -49,8 +55,11 @@ _SOURCES: dict[str, str] = {
     "reproduce_paper": "gffsim.paper",
     "SimulationResult": "gffsim.simulate",
     "simulate": "gffsim.simulate",
+    "BatchTrim": "gffsim.trim",
     "TrimResult": "gffsim.trim",
     "trim": "gffsim.trim",
+    "trim_batch": "gffsim.trim",
+    "observations": "gffsim.dynamics",
 }
 
 __all__ = [
@@ -58,12 +67,17 @@ __all__ = [
     "AeroDerivatives",
     "Aircraft",
     "Atmosphere",
+    "BatchResult",
+    "BatchTrim",
     "GffsimError",
     "Input",
     "InputError",
     "ModelFileError",
     "NoSolutionError",
+    "ParameterSet",
     "PiecewiseConstant",
+    "Sampled",
+    "Sensitivities",
     "SimulationResult",
     "State",
     "TrimError",
@@ -73,14 +87,18 @@ __all__ = [
     "isa",
     "load_aircraft",
     "longitudinal_derivatives",
+    "observations",
+    "output_sensitivities",
     "parse_aircraft",
     "pulse",
     "reproduce_paper",
     "simulate",
+    "simulate_batch",
     "stack_aircraft",
     "step",
     "three_two_one_one",
     "trim",
+    "trim_batch",
 ]
 
 if TYPE_CHECKING:  # what the names are, for type checkers and IDEs
@@ -93,12 +111,15 @@ if TYPE_CHECKING:  # what the names are, for type checkers and IDEs
         stack_aircraft,
     )
     from gffsim.atmosphere import Atmosphere, isa
-    from gffsim.dynamics import Input, State, longitudinal_derivatives
+    from gffsim.batch import BatchResult, simulate_batch
+    from gffsim.dynamics import Input, State, longitudinal_derivatives, observations
     from gffsim.errors import GffsimError, InputError, ModelFileError, NoSolutionError, TrimError
-    from gffsim.inputs import PiecewiseConstant, doublet, pulse, step, three_two_one_one
+    from gffsim.inputs import PiecewiseConstant, Sampled, doublet, pulse, step, three_two_one_one
+    from gffsim.parameters import ParameterSet
+    from gffsim.sensitivity import Sensitivities, output_sensitivities
     from gffsim.paper import reproduce_paper
     from gffsim.simulate import SimulationResult, simulate
-    from gffsim.trim import TrimResult, trim
+    from gffsim.trim import BatchTrim, TrimResult, trim, trim_batch
 
     __version__: str
 
