@@ -265,7 +265,7 @@ _LAZY_COMMANDS: dict[str, tuple[str, str, str]] = {
     "montecarlo": (
         "gffsim.cli_montecarlo",
         "montecarlo",
-        "Many dispersed runs: summary.parquet, plots, Dask.",
+        "Monte Carlo of dispersed runs: parquet and plots.",
     ),
     "scale": (
         "gffsim.cli_scale",

@@ -382,7 +382,7 @@ def _elevator_amplitude() -> Callable[[Any], Any]:
     )
 
 
-@click.command("montecarlo", short_help="Many dispersed runs: summary.parquet, plots, Dask.")
+@click.command("montecarlo")
 @_flight_condition
 @click.option(
     "--duration",
@@ -539,16 +539,17 @@ def montecarlo(
     plots: bool,
     resume: bool,
 ) -> None:
-    """Fly many runs from trim with dispersed parameters and start conditions.
+    """Monte Carlo of dispersed runs: parquet and plots.
 
-    Each run draws its dispersed values from its own random stream (from --seed and the run's
-    number alone, so the results do not depend on the chunking or the workers), trims, and flies
-    the manoeuvre with the batched engine (the rigid aircraft of the paper, COB-2021-1010, a
-    fixed 0.01 s Runge-Kutta step). summary.parquet has one row per run: run, seed, the
-    dispersed values, status, stop_reason, stop_time_s, the trim, and the peak and minimum of
-    each output (alpha_max_rad, nz_max_g, altitude_min_m, ...). A run not flown (no trim, an
-    elevator limit, a draw outside the plausible range) says why in status and stop_reason and
-    has no reductions (null).
+    Many runs from trim, with dispersed parameters and start conditions. Each run draws its
+    dispersed values from its own random stream (from --seed and the run's number alone, so the
+    results do not depend on the chunking or the workers), trims, and flies the manoeuvre with
+    the batched engine (the rigid aircraft of the paper, COB-2021-1010, with a fixed 0.01 s
+    Runge-Kutta step). summary.parquet has one row per run: run, seed, the dispersed values,
+    status, stop_reason, stop_time_s, the trim, and the peak and minimum of each output
+    (alpha_max_rad, nz_max_g, altitude_min_m, ...). A run not flown (no trim, an elevator
+    limit, a draw outside the plausible range) says why in status and stop_reason and has no
+    reductions (null).
 
     Chunks are written as they finish; after an interruption, --resume flies the rest.
     """
