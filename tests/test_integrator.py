@@ -1,0 +1,120 @@
+"""The RK4 loops: the grid, the compiled and plain-Python paths, numba's cache, and which
+commands load numba at all."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from gffsim import _numba
+from gffsim.aircraft.files import load_aircraft
+from gffsim.dynamics.kernel import kernel_parameters
+from gffsim.inputs import doublet
+from gffsim.integrator import fly_path, stage_times, step_grid
+from gffsim.trim import trim
+
+needs_numba = pytest.mark.skipif(not _numba.available(), reason="numba is not installed")
+
+
+def test_the_grid_ends_a_step_on_every_edge_and_never_exceeds_the_step():
+    edges = np.array([0.0, 1.0, 1.005, 2.5, 20.0])
+    grid = step_grid(edges, 0.01)
+    assert set(edges) <= set(grid)
+    steps = np.diff(grid)
+    assert steps.max() <= 0.01 * (1 + 1e-12) and steps.min() > 0
+    # 100 + 1 + 150 + 1750 steps: each span in equal steps, as few as the limit allows
+    assert steps.size == 100 + 1 + 150 + 1750
+
+
+def test_stage_times_stay_inside_their_step():
+    grid = step_grid(np.array([0.0, 1.0, 3.0]), 0.25)
+    start, middle, before_end = stage_times(grid)
+    np.testing.assert_array_equal(start, grid[:-1])
+    np.testing.assert_allclose(middle, 0.5 * (grid[:-1] + grid[1:]), rtol=1e-15)
+    assert np.all(before_end < grid[1:]) and np.all(before_end == np.nextafter(grid[1:], 0))
+
+
+def _doublet_path(compiled: bool):
+    aircraft = load_aircraft()
+    t = trim(aircraft, 40.0, 100.0)
+    signal = doublet(math.radians(1.0), 1.0, 0.5)
+    grid = step_grid(np.array([0.0, 1.0, 1.5, 2.0, 10.0]), 0.01)
+    commands = np.zeros((grid.size - 1, 3, 2))
+    for k, times in enumerate(stage_times(grid)):
+        commands[:, k, 0] = signal(times)
+    return fly_path(
+        kernel_parameters(aircraft)[0],
+        t.state,
+        t.inputs,
+        grid,
+        commands,
+        None,
+        0.0,
+        5.0,
+        compiled=compiled,
+    )
+
+
+@needs_numba
+def test_the_compiled_loop_and_plain_python_agree():
+    compiled_states, compiled_stages, steps, fired = _doublet_path(compiled=True)
+    python_states, python_stages, python_steps, python_fired = _doublet_path(compiled=False)
+    assert (steps, fired) == (python_steps, python_fired) == (1000, 0)
+    np.testing.assert_allclose(compiled_states, python_states, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(compiled_stages, python_stages, rtol=1e-12, atol=1e-12)
+
+
+_CACHE_PROBE = """
+import json, math
+import numpy as np
+from gffsim import _numba
+from gffsim.aircraft.files import load_aircraft
+from gffsim.batch import simulate_batch
+from gffsim.trim import trim
+aircraft = load_aircraft()
+simulate_batch(aircraft, trim(aircraft, 40.0, 100.0), 1.0)
+loop = _numba.compiled().batch_loop
+print(json.dumps({"hits": sum(loop.stats.cache_hits.values()),
+                  "misses": sum(loop.stats.cache_misses.values())}))
+"""
+
+
+@needs_numba
+def test_the_kernels_compile_once_per_machine(tmp_path):
+    # numba's own counters: the first process compiles (a miss), the next loads (a hit)
+    environment = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+
+    def run() -> dict[str, int]:
+        out = subprocess.run(
+            [sys.executable, "-c", _CACHE_PROBE],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=environment,
+        )
+        return json.loads(out.stdout.strip().splitlines()[-1])
+
+    first, second = run(), run()
+    assert first == {"hits": 0, "misses": 1}
+    assert second == {"hits": 1, "misses": 0}
+    # the cache entries carry the digest of the kernel sources (an edit is never served stale)
+    names = {path.name for path in tmp_path.rglob("*.nbi")}
+    assert any(name.startswith("integrator.batch_loop_") for name in names), names
+
+
+def test_a_command_that_does_not_simulate_never_imports_numba():
+    code = (
+        "import sys\n"
+        "from gffsim.cli import main\n"
+        "main(['trim', '--airspeed', '40'])\n"
+        "print('numba' in sys.modules, file=sys.stderr)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stderr.strip().splitlines()[-1] == "False"
