@@ -180,9 +180,13 @@ def test_resume_refuses_other_settings_and_a_full_folder_needs_it(tmp_path, caps
         (["--start", "9"], "would start at or after the end of the run"),
         (["--histories", "20", "--duration", "1800"], "save fewer histories"),
         (["--from-covariance", "missing.json"], "missing.json: no such file"),
+        (["--maneuver", "file:THROTTLE"], "has a throttle column; a Monte Carlo flies the rigid"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, words):
+    throttle = tmp_path / "throttle.csv"
+    throttle.write_text("time_s,elevator_rad,throttle\n0,0,0\n1,0.01,0.1\n4,0,0\n")
+    args = [a.replace("THROTTLE", str(throttle)) for a in args]
     code, _, err = run(capsys, *BASE, "--out", str(tmp_path / "mc"), *args)
     assert code == 2, err
     assert words in err and err.count("\n") == 1 and err.startswith("gffsim: error:")
@@ -267,3 +271,21 @@ def test_a_terminal_gets_a_progress_bar_with_runs_per_second(tmp_path, capsys, m
 def test_without_a_terminal_there_is_no_progress_output(tmp_path, capsys):
     code, _, err = run(capsys, *BASE, "--no-plots", "--out", str(tmp_path / "mc"))
     assert code == 0 and err == ""
+
+
+def test_a_file_input_flies_as_the_doublet_it_samples(tmp_path, capsys):
+    """A held CSV of 0, +1 deg at 1 s, -1 deg at 1.5 s, 0 at 2 s is the doublet of --start 1
+    --width 0.5, so each run's peaks are the same (the grid ends a step at each switch)."""
+    a = math.radians(1.0)
+    path = tmp_path / "doublet.csv"
+    path.write_text(f"time_s,elevator_rad\n0,0\n1,{a!r}\n1.5,{-a!r}\n2,0\n4,0\n")
+    common = [*BASE[:-6], "--disperse", "Cm_q_per_rad=normal:-1.56:0.3", "--no-plots"]
+    assert run(capsys, *common, "--out", str(tmp_path / "a"))[0] == 0
+    words = list(common)
+    words[words.index("doublet")] = f"file:{path}"
+    code, _, err = run(capsys, *words, "--out", str(tmp_path / "c"))
+    assert code == 0, err
+    doublet_rows = summary(tmp_path / "a").to_pydict()
+    file_rows = summary(tmp_path / "c").to_pydict()
+    for name in ("alpha_max_rad", "alpha_min_rad", "nz_max_g", "altitude_min_m"):
+        assert file_rows[name] == pytest.approx(doublet_rows[name], abs=1e-12), name

@@ -135,6 +135,8 @@ def _prepare_folder(out_dir: str, *, resume: bool, settings: dict[str, Any]) -> 
             )
             raise InputError(f"{where}: the folder is not empty{hint}")
         parent = folder.resolve().parent
+        if parent.exists() and not parent.is_dir():
+            raise InputError(f"{where}: {shown(parent)} is not a folder")
         if not parent.is_dir():
             raise InputError(f"{where}: the folder {shown(parent)} does not exist")
         check_name_length(folder, label="--out")
@@ -583,9 +585,17 @@ def montecarlo(
     model = load_aircraft(aircraft)
     elevator: Any
     if input_file is not None:
-        elevator = _read_maneuver_file(
-            input_file, interpolation or "zoh", duration_s, engine=False, other="none"
-        ).elevator
+        # engine=True lets a throttle column through, to be refused here in the words of
+        # this command, which flies the rigid aircraft (no engine)
+        signals = _read_maneuver_file(
+            input_file, interpolation or "zoh", duration_s, engine=True, other="none"
+        )
+        if signals.throttle is not None:
+            raise InputError(
+                f"--maneuver {_FILE_PREFIX}{shown(input_file)}: has a throttle column; a Monte "
+                "Carlo flies the rigid aircraft, without an engine: give time_s,elevator_rad only"
+            )
+        elevator = signals.elevator
     else:
         factory = _MANOEUVRES[maneuver]
         elevator = factory(math.radians(amplitude_deg), start_s, width_s) if factory else None
