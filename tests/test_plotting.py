@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from gffsim.inputs import doublet, step, three_two_one_one
-from gffsim.sensors import DEFAULT_SENSORS
 from gffsim.simulate import simulate
 from gffsim.turbulence import DiscreteGust
 from gffsim.vehicle import FlightTestSetup
@@ -94,11 +93,11 @@ def test_a_stopped_run_says_so_in_its_title(gff14, trim_40mps):
 @pytest.fixture(scope="module")
 def rehearsal(gff14, trim_40mps):
     setup = FlightTestSetup(
-        engine=gff14.engine,
-        actuator=gff14.actuator,
+        engine=True,
+        actuator=True,
         turbulence="light",
         gusts=(DiscreteGust("w", 2.0, 6.0, 1.0),),
-        sensors=DEFAULT_SENSORS,
+        sensors=True,
         seed=3,
     )
     run = simulate(

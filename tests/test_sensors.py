@@ -34,7 +34,11 @@ def test_noise_mean_and_standard_deviation(gff14, trim_40mps):
         "theta_rad", noise_std=0.002, bias=0.01, rate_hz=50.0, resolution=0.0, delay_s=0.0
     )
     run = simulate(
-        gff14, trim_40mps, 600.0, rate_hz=50.0, setup=FlightTestSetup(sensors=(sensor,), seed=1)
+        gff14.replace(sensors=(sensor,)),
+        trim_40mps,
+        600.0,
+        rate_hz=50.0,
+        setup=FlightTestSetup(sensors=True, seed=1),
     )
     error = run.extra["theta_meas_rad"] - run.theta_rad  # steady flight: theta is constant
     n = error.size  # 30,001 independent samples
@@ -47,12 +51,12 @@ def test_delay_rate_and_quantisation(gff14, trim_40mps):
         "pitch_rate_radps", noise_std=0.0, bias=0.0, rate_hz=25.0, resolution=1e-3, delay_s=0.06
     )
     run = simulate(
-        gff14,
+        gff14.replace(sensors=(sensor,)),
         trim_40mps,
         6.0,
         elevator=doublet(math.radians(1.0), 1.0, 0.5),
         rate_hz=1000.0,
-        setup=FlightTestSetup(sensors=(sensor,)),
+        setup=FlightTestSetup(sensors=True),
     )
     t, q, measured = run.time_s, run.pitch_rate_radps, run.extra["pitch_rate_meas_radps"]
     # each output time sees the sample taken at floor(25 t) / 25, of the signal 60 ms earlier,
@@ -69,7 +73,10 @@ def test_delay_rate_and_quantisation(gff14, trim_40mps):
 def test_pitot_and_vane_see_the_air_relative_flow(gff14, trim_40mps):
     perfect = tuple(Sensor(s, 0.0, 0.0, 100.0, 0.0, 0.0) for s in ("airspeed_mps", "alpha_rad"))
     run = simulate(
-        gff14, trim_40mps, 5.0, setup=FlightTestSetup(turbulence="light", sensors=perfect, seed=3)
+        gff14.replace(sensors=perfect),
+        trim_40mps,
+        5.0,
+        setup=FlightTestSetup(turbulence="light", sensors=True, seed=3),
     )
     np.testing.assert_allclose(run.extra["alpha_meas_rad"], run.extra["air_alpha_rad"], atol=0)
     np.testing.assert_allclose(
@@ -79,7 +86,7 @@ def test_pitot_and_vane_see_the_air_relative_flow(gff14, trim_40mps):
 
 def test_same_seed_same_noise(gff14, trim_40mps):
     def run(seed):
-        setup = FlightTestSetup(sensors=DEFAULT_SENSORS, seed=seed)
+        setup = FlightTestSetup(sensors=True, seed=seed)  # gff14 has none: the default suite
         return simulate(gff14, trim_40mps, 5.0, setup=setup).extra["alpha_meas_rad"]
 
     np.testing.assert_array_equal(run(11), run(11))

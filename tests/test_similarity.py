@@ -123,8 +123,9 @@ def test_hardware_scales_to_stay_similar_by_hand(gff14):
     )
     s = froude_scale(gff14.replace(sensors=sensors), 0.25, density_ratio=2.0)
     e, a = s.engine, s.actuator
-    assert e.thrust_max_N == s.thrust_max_N == pytest.approx(160 * 0.25**3 * 2)  # 5 N
-    assert e.thrust_idle_N == pytest.approx(7 / 32)
+    assert s.thrust_max_N == pytest.approx(160 * 0.25**3 * 2)  # 5 N, the aircraft's own
+    assert s.thrust_idle_N == pytest.approx(7 / 32)
+    assert not hasattr(e, "thrust_max_N")  # the engine reads the aircraft's limits
     assert e.spool_up_time_constant_s == pytest.approx(0.6)  # 1.2 s x 0.5
     assert e.spool_down_time_constant_s == pytest.approx(0.26665)
     assert e.thrust_rate_limit_Nps == pytest.approx(25.0)  # 400 N/s x 1/16
@@ -132,7 +133,10 @@ def test_hardware_scales_to_stay_similar_by_hand(gff14):
     assert e.name == "JetCat P160, Froude-scaled"
     assert a.time_constant_s == pytest.approx(0.025)  # 0.05 s x 0.5
     assert a.rate_limit_radps == pytest.approx(math.radians(600))  # 300 deg/s x 2
-    assert (a.min_rad, a.max_rad) == (gff14.actuator.min_rad, gff14.actuator.max_rad)
+    assert (s.elevator_min_rad, s.elevator_max_rad) == (
+        gff14.elevator_min_rad,
+        gff14.elevator_max_rad,
+    )
     airspeed, rate, altitude, alpha = s.sensors
     assert (airspeed.noise_std, airspeed.bias, airspeed.resolution) == pytest.approx(
         (0.15, 0.05, 0.005)

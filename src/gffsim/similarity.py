@@ -109,8 +109,6 @@ FROUDE_LAWS: dict[str, tuple[str, str]] = {
 # Parts the aircraft may carry (hardware models), scaled to stay dynamically similar:
 # attribute -> (model-file key or None when the file holds it elsewhere, law).
 ENGINE_LAWS: dict[str, tuple[str | None, str]] = {
-    "thrust_idle_N": (None, "n^3 sigma"),  # the file keeps these in [propulsion]
-    "thrust_max_N": (None, "n^3 sigma"),
     "spool_up_time_constant_s": ("engine.spool_up_time_constant_s", "sqrt(n)"),
     "spool_down_time_constant_s": ("engine.spool_down_time_constant_s", "sqrt(n)"),
     "thrust_rate_limit_Nps": ("engine.thrust_rate_limit_Nps", "n^2.5 sigma"),  # force / time
@@ -121,8 +119,6 @@ ENGINE_LAWS: dict[str, tuple[str | None, str]] = {
 ACTUATOR_LAWS: dict[str, tuple[str | None, str]] = {
     "time_constant_s": ("actuator.time_constant_s", "sqrt(n)"),
     "rate_limit_radps": ("actuator.rate_limit_degps", "1/sqrt(n)"),
-    "min_rad": (None, "1"),
-    "max_rad": (None, "1"),
 }
 # A sensor's noise, bias and resolution scale like its signal; its rate and delay like time.
 SENSOR_SIGNAL_LAWS: dict[str, tuple[str, str]] = {  # signal -> (model-file key, law)
