@@ -219,12 +219,15 @@ def montecarlo(
     manoeuvre: PiecewiseConstant,
     count: int,
     repeats: int,
+    steps_s: list[float],
     between: Callable[[], float] | None = None,
 ) -> dict[str, Any]:
     """Throughput and accuracy of simulate_batch on ``count`` dispersed aircraft.
 
-    ``between`` (a JSBSim flight) runs before every timed batch, so that both see the same
-    load of the machine; its times come back as ``"between_s"``.
+    For each step of ``steps_s``: the median wall time of the still-air batch and the alpha
+    error of a few aircraft against ``simulate`` at rtol 1e-12; at the first step, also the
+    batch in moderate turbulence. ``between`` (a JSBSim flight) runs before every timed
+    still-air batch, so that both see the same load of the machine; its times come back too.
     """
     from gffsim.batch import OUTPUT_NAMES, simulate_batch
     from gffsim.parameters import ParameterSet
@@ -241,67 +244,74 @@ def montecarlo(
     mass = theta[:, list(DISPERSIONS).index("mass_kg")]
     checked = sorted({0, int(cm_q.argmin()), int(cm_q.argmax()), int(mass.argmin())})
     checked = sorted({*checked, int(mass.argmax())})
+    alpha_column = OUTPUT_NAMES.index("alpha_rad")
+    references = {}
 
-    def run(**options: Any) -> Any:
+    def run(step_s: float, **options: Any) -> Any:
         return simulate_batch(
             batch,
             states,
             DURATION_S,
             base_inputs=inputs,
             elevator=manoeuvre,
-            step_s=BATCH_STEP_S,
+            step_s=step_s,
             histories=checked,
             **options,
         )
 
-    start = time.perf_counter()
-    run()  # the first call compiles the kernel, or loads it from numba's cache
-    first_s = time.perf_counter() - start
-    still_times, between_times = [], []
-    for _ in range(max(repeats, 1)):
-        if between is not None:
-            between_times.append(between())
-        start = time.perf_counter()
-        result = run()
-        still_times.append(time.perf_counter() - start)
-    still_s = statistics.median(still_times)
-    alpha_column = OUTPUT_NAMES.index("alpha_rad")
-    errors = []
-    for row, i in enumerate(result.history_index):
-        reference = gffsim.simulate(
-            parameters.aircraft(base, theta[i]),
-            states[i],
-            DURATION_S,
-            base_inputs=inputs[i],
-            elevator=manoeuvre,
-            rtol=1e-12,
-            atol=1e-14,
-            rate_hz=1.0 / BATCH_STEP_S,
-        )
-        times = result.history_time_s
-        if not np.allclose(times, reference.time_s, rtol=0.0, atol=1e-9):
-            raise RuntimeError("the batch history is not on the reference's 10 ms samples")
-        errors.append(
-            float(np.abs(result.histories[row, :, alpha_column] - reference.alpha_rad).max())
-        )
-    seeds = np.arange(count, dtype=np.int64) + 1
-    start = time.perf_counter()
-    run(turbulence="moderate", seeds=seeds)
-    turbulent_first_s = time.perf_counter() - start
-    turbulent_s = median_time(lambda: run(turbulence="moderate", seeds=seeds), repeats)
-    return {
+    def alpha_errors(result: Any, step_s: float) -> list[float]:
+        errors = []
+        for row, i in enumerate(result.history_index.tolist()):
+            if (i, step_s) not in references:
+                references[i, step_s] = gffsim.simulate(
+                    parameters.aircraft(base, theta[i]),
+                    states[i],
+                    DURATION_S,
+                    base_inputs=inputs[i],
+                    elevator=manoeuvre,
+                    rtol=1e-12,
+                    atol=1e-14,
+                    rate_hz=1.0 / step_s,
+                )
+            reference = references[i, step_s]
+            if not np.allclose(result.history_time_s, reference.time_s, rtol=0.0, atol=1e-9):
+                raise RuntimeError("the batch history is not on the reference's samples")
+            alpha = result.histories[row, :, alpha_column]
+            errors.append(float(np.abs(alpha - reference.alpha_rad).max()))
+        return errors
+
+    found: dict[str, Any] = {
         "count": count,
         "stack_s": stack_s,
         "trim_s": trim_s,
-        "first_s": first_s,
-        "still_s": still_s,
-        "between_s": between_times,
-        "turbulent_s": turbulent_s,
-        "turbulent_first_s": turbulent_first_s,
         "checked": checked,
-        "alpha_errors": errors,
-        "completed": int(np.count_nonzero(result.stop_code == 0)),
+        "steps": {},
     }
+    start = time.perf_counter()
+    run(steps_s[0])  # the first call compiles the kernel, or loads it from numba's cache
+    found["first_s"] = time.perf_counter() - start
+    for step_s in steps_s:
+        still_times, between_times = [], []
+        for _ in range(max(repeats, 1)):
+            if between is not None:
+                between_times.append(between())
+            start = time.perf_counter()
+            result = run(step_s)
+            still_times.append(time.perf_counter() - start)
+        found["steps"][step_s] = {
+            "still_s": statistics.median(still_times),
+            "between_s": between_times,
+            "alpha_errors": alpha_errors(result, step_s),
+            "completed": int(np.count_nonzero(result.stop_code == 0)),
+        }
+    seeds = np.arange(count, dtype=np.int64) + 1
+    start = time.perf_counter()
+    run(steps_s[0], turbulence="moderate", seeds=seeds)
+    found["turbulent_first_s"] = time.perf_counter() - start
+    found["turbulent_s"] = median_time(
+        lambda: run(steps_s[0], turbulence="moderate", seeds=seeds), repeats
+    )
+    return found
 
 
 # ---------------------------------------------------------------------------------------------
@@ -514,6 +524,9 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--aircraft", type=int, default=10_000, help="Monte Carlo batch (10^4)")
     parser.add_argument("--memory-aircraft", type=int, default=100_000, help="memory run (10^5)")
+    parser.add_argument(
+        "--batch-steps", default="0.01,0.05", help="Monte Carlo steps [s], comma list"
+    )
     parser.add_argument("--chunk", type=int, default=4096, help="aircraft per chunk, memory run")
     parser.add_argument("--repeats", type=int, default=3, help="repeats of each timing (scaled)")
     parser.add_argument("--montecarlo-cli", action="store_true", help="also time gffsim montecarlo")
@@ -550,54 +563,64 @@ def main(argv: list[str] | None = None) -> None:
 
     if "montecarlo" in parts:
         assert baseline is not None
+        steps_s = [float(x) for x in args.batch_steps.split(",")]
         mc = montecarlo(
             aircraft,
             manoeuvre,
             args.aircraft,
             repeats,
+            steps_s,
             between=lambda: baseline.flight_s(fastest),
         )
-        rate = mc["count"] * DURATION_S / mc["still_s"]
-        # JSBSim timed in turns with the batch (the machine's load changes from one to the next)
-        jsbsim_between = DURATION_S / statistics.median(mc["between_s"])
-        ratio = rate / jsbsim_between
         print(
             f"Monte Carlo: {mc['count']:,} aircraft; stacking {mc['stack_s']:.2f} s, trim_batch "
-            f"{mc['trim_s']:.2f} s, first call {mc['first_s']:.2f} s, then {mc['still_s']:.2f} s "
-            f"still air and {mc['turbulent_s']:.2f} s in moderate turbulence "
-            f"(first {mc['turbulent_first_s']:.2f} s); {mc['completed']:,} completed"
+            f"{mc['trim_s']:.2f} s, first call {mc['first_s']:.2f} s; alpha checked on aircraft "
+            f"{mc['checked']}"
         )
-        print(
-            f"  alpha error vs simulate at rtol 1e-12, aircraft {mc['checked']}: "
-            + ", ".join(f"{e:.1e}" for e in mc["alpha_errors"])
-            + " rad"
-        )
-        rows.append(
-            Row(
-                f"Monte Carlo {mc['count']:,} aircraft, 20 s doublet, 10 ms",
-                f"{rate:,.0f} ac-s/s",
-                f"JSBSim in turns {jsbsim_between:,.0f} ac-s/s",
-                ratio,
-                ">= 250 (target 1000)",
-                verdict(ratio >= 250) + (", target met" if ratio >= 1000 else ""),
+        for step_s, at in mc["steps"].items():
+            rate = mc["count"] * DURATION_S / at["still_s"]
+            # JSBSim timed in turns with the batch (the machine's load changes between runs)
+            jsbsim_between = DURATION_S / statistics.median(at["between_s"])
+            ratio = rate / jsbsim_between
+            worst = max(at["alpha_errors"])
+            accurate = worst <= ALPHA_GOAL_RAD
+            print(
+                f"  step {step_s * 1e3:g} ms: {at['still_s']:.2f} s, {at['completed']:,} "
+                "completed; alpha error vs simulate at rtol 1e-12: "
+                + ", ".join(f"{e:.1e}" for e in at["alpha_errors"])
+                + " rad"
             )
-        )
-        worst = max(mc["alpha_errors"])
-        rows.append(
-            Row(
-                "  its alpha error (worst checked)",
-                f"{worst:.1e} rad",
-                goal="<= 1e-6 rad",
-                verdict=verdict(worst <= ALPHA_GOAL_RAD),
+            rows.append(
+                Row(
+                    f"Monte Carlo {mc['count']:,} aircraft, 20 s doublet, {step_s * 1e3:g} ms",
+                    f"{rate:,.0f} ac-s/s",
+                    f"JSBSim in turns {jsbsim_between:,.0f} ac-s/s",
+                    ratio,
+                    ">= 250 (target 1000)",
+                    verdict(ratio >= 250 and accurate)
+                    + (", target met" if ratio >= 1000 and accurate else ""),
+                )
             )
-        )
+            rows.append(
+                Row(
+                    "  its alpha error (worst checked)",
+                    f"{worst:.1e} rad",
+                    goal="<= 1e-6 rad",
+                    verdict=verdict(accurate),
+                )
+            )
+        first = mc["steps"][steps_s[0]]
         rows.append(
             Row(
-                "  the same batch in moderate turbulence",
+                f"  in moderate turbulence, {steps_s[0] * 1e3:g} ms",
                 f"{mc['count'] * DURATION_S / mc['turbulent_s']:,.0f} ac-s/s",
                 "still-air batch",
-                mc["turbulent_s"] / mc["still_s"],
+                mc["turbulent_s"] / first["still_s"],
             )
+        )
+        print(
+            f"  in moderate turbulence: {mc['turbulent_s']:.2f} s "
+            f"(first {mc['turbulent_first_s']:.2f} s)"
         )
 
     if parts & {"single", "turbulence", "replay"}:
