@@ -633,6 +633,33 @@ def test_aircraft_i_alone_meets_row_i_of_the_batch_and_any_chunk(grid):
     assert np.abs(batch[1] - batch[4]).max() > 0.5
 
 
+def test_the_step_loop_and_lfilter_run_the_same_recursion(monkeypatch):
+    # a uniform grid longer than _STEP_LOOP_MAX_POINTS (a long single record) goes through
+    # lfilter, a shorter one through the step loop: on the same grid they agree to rounding.
+    # The grid's steps are exact binary fractions here: the loop takes each step as it is,
+    # lfilter the mean, and on k * 0.01 the steps differ by up to 3e-13 of themselves, which
+    # moves the gusts by up to 8e-12 m/s
+    from gffsim import turbulence
+
+    grid = np.arange(2561) / 128.0
+    looped = turbulence.dryden_gusts(grid, intensity="severe", **BATCH)
+    monkeypatch.setattr(turbulence, "_STEP_LOOP_MAX_POINTS", 10)
+    filtered = turbulence.dryden_gusts(grid, intensity="severe", **BATCH)
+    np.testing.assert_allclose(filtered, looped, rtol=0, atol=1e-13)
+    assert np.abs(looped).max() > 1.0
+
+
+@pytest.mark.parametrize(("altitude_m", "intensity", "airspeed_mps", "rate_hz"), GAIN_CASES)
+def test_the_lfilter_path_has_the_mil_f_8785c_intensity_exactly(
+    monkeypatch, altitude_m, intensity, airspeed_mps, rate_hz
+):
+    from gffsim import turbulence
+
+    monkeypatch.setattr(turbulence, "_STEP_LOOP_MAX_POINTS", 10)
+    errors = dryden_gain_errors(altitude_m, intensity, airspeed_mps, rate_hz)
+    assert max(errors.values()) < 1e-9, errors
+
+
 def test_the_single_run_and_the_batch_are_one_generator():
     # dryden_samples with default_rng(seed) (what make_wind draws) equals dryden_gusts of that
     # seed on the same grid, bit for bit: one implementation of the filters
@@ -643,6 +670,47 @@ def test_the_single_run_and_the_batch_are_one_generator():
     gusts = dryden_gusts(times, 40.0, 100.0, "moderate", [17], ramp_s=0.0)
     np.testing.assert_array_equal(gusts[0, :, 0], u)
     np.testing.assert_array_equal(gusts[0, :, 1], w)
+
+
+@pytest.mark.parametrize("ramp_s", [0.0, 5.0])
+def test_with_a_sample_rate_the_batch_meets_the_single_runs_wind_exactly(ramp_s):
+    # rate_hz: samples at 20 Hz and make_wind's spline through them, read at the grid times:
+    # aircraft i meets bit for bit the WindField a single run of it builds with its seed
+    from gffsim.turbulence import dryden_gusts, make_wind
+
+    batch = dryden_gusts(STAGE_GRID, intensity="moderate", ramp_s=ramp_s, rate_hz=20.0, **BATCH)
+    for i in range(6):
+        wind = make_wind(
+            duration_s=STAGE_GRID[-1],
+            airspeed_mps=BATCH["airspeed_mps"][i],
+            altitude_m=BATCH["altitude_m"][i],
+            turbulence="moderate",
+            seed=int(BATCH["seeds"][i]),
+            ramp_s=ramp_s,
+        )
+        u, w = wind(STAGE_GRID)
+        np.testing.assert_array_equal(batch[i, :, 0], u)
+        np.testing.assert_array_equal(batch[i, :, 1], w)
+    # and at the sample times themselves the spline passes through the exact samples
+    knots = np.arange(400) / 20.0  # the sample times k / rate_hz, as drawn
+    exact = dryden_gusts(knots, intensity="moderate", ramp_s=ramp_s, **BATCH)
+    splined = dryden_gusts(knots, intensity="moderate", ramp_s=ramp_s, rate_hz=20.0, **BATCH)
+    np.testing.assert_allclose(splined, exact, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize(
+    ("rate_hz", "grid", "message"),
+    [
+        (0.0, [0.0, 1.0], r"rate_hz = 0 is outside 0\.1 to 1000 Hz"),
+        (math.nan, [0.0, 1.0], "rate_hz = nan is outside"),
+        (20.0, [-1.0, 1.0], "start at 0 s or later"),
+    ],
+)
+def test_a_bad_batch_sample_rate_is_refused_naming_it(rate_hz, grid, message):
+    from gffsim.turbulence import dryden_gusts
+
+    with pytest.raises(InputError, match=message):
+        dryden_gusts(grid, 40.0, 100.0, "light", [1], rate_hz=rate_hz)
 
 
 def test_the_batch_ramp_is_the_raised_cosine_times_the_unramped_gusts():

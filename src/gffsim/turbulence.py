@@ -58,6 +58,7 @@ if TYPE_CHECKING:  # scipy is imported where it is used: `gffsim simulate --help
 __all__ = [
     "INTENSITY_W20_MPS",
     "MAX_TURBULENCE_SAMPLES",
+    "SAMPLE_RATE_RANGE_HZ",
     "DiscreteGust",
     "DrydenParameters",
     "WindField",
@@ -78,6 +79,7 @@ LOW_ALTITUDE_RANGE_M = (10 * FOOT_M, 1000 * FOOT_M)
 # sample costs about 130 bytes at the peak (noise, the filter outputs and the spline's
 # coefficients), a batch's about 48 (dryden_gusts), so the limit bounds the work near 650 MB.
 MAX_TURBULENCE_SAMPLES = 5_000_000
+SAMPLE_RATE_RANGE_HZ = (0.1, 1000.0)  # of the samples a spline is put through [Hz]
 
 
 @dataclass(frozen=True)
@@ -189,6 +191,12 @@ def dryden_psd(
 # the first sample is drawn from them, so the series is stationary from its first sample.
 
 
+# Grid points up to which the recursion is a loop over the steps (vectorised over aircraft: about
+# 6 us a step for one aircraft, 0.1 us an aircraft-step for a thousand); beyond, on a uniform
+# grid, scipy's lfilter (about 40 ns a sample, with no loop in Python).
+_STEP_LOOP_MAX_POINTS = 20_000
+
+
 def _dryden_scales(
     altitude_m: NDArray[np.float64], intensity: str
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -272,20 +280,23 @@ def _filtered(
     """Unit-sigma u_g and w_g (N, n) on ``grid_s`` from unit normal draws ``noise`` (3, N, n),
     for filters of time constants T_u, T_w (N,) [s]. Overwrites ``noise``.
 
-    The recursion z_0 = v_0, z_k = Phi_k z_(k-1) + v_k (each v_k = L_k e_k) is run by
-    ``scipy.signal.lfilter`` on a uniform grid, once for each set of aircraft sharing T_u and T_w,
-    and by a loop over the steps, vectorised over the aircraft, on any other grid.
+    The recursion z_0 = v_0, z_k = Phi_k z_(k-1) + v_k (each v_k = L_k e_k) is run by a loop
+    over the steps, vectorised over the aircraft; on a uniform grid of more than
+    :data:`_STEP_LOOP_MAX_POINTS` points (a long single record) by ``scipy.signal.lfilter``
+    instead, once for each set of aircraft sharing T_u and T_w. The choice depends on the grid
+    alone, so an aircraft's gusts do not depend on the batch it is in.
     """
     steps = np.diff(grid_s)
     c_u, c_w = _output_gains()
-    if steps.size == 0 or np.ptp(steps) <= 1e-9 * steps.mean():  # uniform
+    uniform = steps.size == 0 or np.ptp(steps) <= 1e-9 * steps.mean()
+    if uniform and grid_s.size > _STEP_LOOP_MAX_POINTS:
         from scipy.signal import lfilter
 
         step = (grid_s[-1] - grid_s[0]) / steps.size if steps.size else 0.0
         pairs, group = np.unique(np.column_stack((time_u_s, time_w_s)), axis=0, return_inverse=True)
         group = group.ravel()
         r_u, r_w = step / pairs[:, 0], step / pairs[:, 1]
-        phi_u, phi_w = _transitions(r_u, r_w)
+        phi_u, _ = _transitions(r_u, r_w)
         gust_u = np.empty(noise.shape[1:])
         gust_w = np.empty(noise.shape[1:])
         for g in range(pairs.shape[0]):
@@ -294,13 +305,17 @@ def _filtered(
             part = noise if every else noise[:, mine]
             l_u, l_w = _noise_factors(r_u[g], r_w[g])
             _scaled_noise(part, l_u, _cholesky_entries(l_w))
-            # Z = (I - Phi q^-1)^-1 V, so y = c . adj(I - Phi q^-1) V / det(I - Phi q^-1)
-            p = phi_w[g]
-            den = [1.0, -(p[0, 0] + p[1, 1]), p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]]
-            num_1 = [c_w[0], c_w[1] * p[1, 0] - c_w[0] * p[1, 1]]
-            num_2 = [c_w[1], c_w[0] * p[0, 1] - c_w[1] * p[0, 0]]
+            # Phi_w = lam P [[1, r], [0, 1]] P^-1 with lam = e^-r, P = [[1, 1], [-1, 0]] (its
+            # Jordan form): two first-order recursions of pole lam, zeta_2 driven by the noise,
+            # zeta_1 by the noise and lam r zeta_2 of the step before; z = P zeta. (A second-
+            # order lfilter of the same recursion has a double pole near 1 and loses 5 digits.)
+            lam, r = np.exp(-r_w[g]), r_w[g]  # the decay of _transitions
+            zeta_2 = lfilter([1.0], [1.0, -lam], part[1] + part[2], axis=-1)  # s = P^-1 v
+            drive = -part[2]
+            drive[:, 1:] += (lam * r) * zeta_2[:, :-1]
+            zeta_1 = lfilter([1.0], [1.0, -lam], drive, axis=-1)
             u = c_u * lfilter([1.0], [1.0, -phi_u[g]], part[0], axis=-1)
-            w = lfilter(num_1, den, part[1], axis=-1) + lfilter(num_2, den, part[2], axis=-1)
+            w = (c_w[0] - c_w[1]) * zeta_1 + c_w[0] * zeta_2  # c . P zeta
             if every:
                 return u, w
             gust_u[mine], gust_w[mine] = u, w
@@ -332,10 +347,11 @@ def _filtered(
 
 
 def _transpose_into(source: NDArray[np.float64], target: NDArray[np.float64]) -> None:
-    """``target[...] = source.T`` in blocks of 256 columns of the target (a plain transposed
-    copy of a (1024, 8000) array strides across pages and takes 6 times as long)."""
+    """``target[...] = source`` with its first two axes swapped, in blocks of 256 along the
+    target's second axis (a plain transposed copy of a (1024, 8000) array strides across
+    memory pages and takes 6 times as long)."""
     for start in range(0, target.shape[1], 256):
-        target[:, start : start + 256] = source[start : start + 256].T
+        target[:, start : start + 256] = source[start : start + 256].swapaxes(0, 1)
 
 
 def turbulence_sample_count(
@@ -424,6 +440,7 @@ def dryden_gusts(
     intensity: str,
     seeds: ArrayLike,
     ramp_s: float = 5.0,
+    rate_hz: float | None = None,
 ) -> NDArray[np.float64]:
     """Dryden gusts of N aircraft on a time grid, each from its own seed.
 
@@ -456,6 +473,13 @@ def dryden_gusts(
     ramp_s
         Raised-cosine ramp-in T_r [s], 0 (none) or more: the gusts are multiplied by
         :func:`turbulence_ramp` of the grid times.
+    rate_hz
+        None (the default): the gusts exactly at the grid times. A sample rate [Hz], 0.1 to
+        1000: the gusts are drawn at ``k / rate_hz`` over [0, last grid time + 1 s], and a
+        cubic spline through them is read at the grid times (which must then be 0 or more),
+        as :func:`make_wind` does for a single run: aircraft i then meets the very wind of
+        ``make_wind`` with its seed, and the generator draws far fewer samples than on a fine
+        grid (20 Hz against the 200 Hz of the ends and middles of 10 ms RK4 steps).
 
     Returns
     -------
@@ -497,21 +521,38 @@ def dryden_gusts(
             f"altitude {height[bad[0]]:g} m of aircraft {bad[0]} is outside the low-altitude "
             f"Dryden model's range {low:.2f} to {high:.1f} m (10 to 1000 ft)"
         )
-    if float(count) * grid.size > MAX_TURBULENCE_SAMPLES:
+    samples = grid
+    if rate_hz is not None:
+        low, high = SAMPLE_RATE_RANGE_HZ
+        if not (math.isfinite(rate_hz) and low <= rate_hz <= high):
+            raise InputError(f"turbulence rate_hz = {rate_hz:g} is outside {low:g} to {high:g} Hz")
+        if grid[0] < 0:
+            raise InputError("with a turbulence rate_hz the time grid must start at 0 s or later")
+        # the samples of make_wind for a run of grid[-1] s: 1 s more, for the spline's end
+        samples = np.arange(math.ceil((grid[-1] + 1.0) * rate_hz) + 1, dtype=np.float64) / rate_hz
+    points = max(grid.size, samples.size)
+    if float(count) * points > MAX_TURBULENCE_SAMPLES:
         raise InputError(
-            f"turbulence for {count} aircraft on {grid.size} grid times needs "
-            f"{float(count) * grid.size:.3g} samples; the limit is "
+            f"turbulence for {count} aircraft on {points} grid times needs "
+            f"{float(count) * points:.3g} samples; the limit is "
             f"{MAX_TURBULENCE_SAMPLES:.3g} per call: split the aircraft into chunks"
         )
-    noise = np.empty((3, count, grid.size))
+    noise = np.empty((3, count, samples.size))
     for i, seed in enumerate(seed_list.tolist()):
-        noise[:, i, :] = np.random.default_rng(seed).standard_normal((grid.size, 3)).T
+        noise[:, i, :] = np.random.default_rng(seed).standard_normal((samples.size, 3)).T
     length_u, length_w, sigma_u, sigma_w = _dryden_scales(height, intensity)
-    u, w = _filtered(grid, length_u / speed, length_w / speed, noise)
-    del noise
-    gusts = np.empty((count, grid.size, 2))
+    u, w = _filtered(samples, length_u / speed, length_w / speed, noise)
+    gusts = np.empty((count, samples.size, 2))
     np.multiply(u, sigma_u[:, None], out=gusts[:, :, 0])
     np.multiply(w, sigma_w[:, None], out=gusts[:, :, 1])
+    del noise, u, w
+    if rate_hz is not None:
+        from scipy.interpolate import CubicSpline
+
+        spline = CubicSpline(samples, gusts.transpose(1, 0, 2))  # as make_wind's, per aircraft
+        del gusts
+        gusts = np.empty((count, grid.size, 2))
+        _transpose_into(spline(grid), gusts)
     gusts *= turbulence_ramp(grid, ramp_s)[None, :, None]
     return gusts
 
