@@ -350,3 +350,23 @@ def test_turbulence_differs_run_by_run_and_not_with_the_chunking(gff14):
     assert np.unique(still.columns["alpha_max_rad"]).size == 1
     # the ramp-in starts each run in still air at its trim: the peaks lie above it
     assert np.all(alpha > still.columns["alpha_max_rad"][0])
+
+
+def test_a_run_that_meets_the_ground_keeps_its_history_up_to_the_stop(gff14):
+    # 1 m up, +2 deg of elevator (nose down) from 0.2 s: the GFF descends into the ground
+    p = plan(gff14, "CD0=normal:0.025:0", altitude_m=1.0, duration_s=6.0, runs=2, histories=1,
+             elevator=doublet(math.radians(2.0), 0.2, 2.0))  # fmt: skip
+    chunk = fly_chunk(p, 0, 2)
+    assert chunk.columns["stop_reason"].tolist() == ["ground contact"] * 2
+    stop = chunk.columns["stop_time_s"][0]
+    assert 0.2 < stop < 6.0
+    n = int(chunk.history_length[0])
+    kept = chunk.histories[0, :n]
+    assert np.all(np.isfinite(kept))
+    # the last kept sample is the end of the step in which the ground was met (the stop time
+    # is located inside it), and the summary's peaks are those of the same step ends
+    assert stop <= chunk.history_time_s[n - 1] < stop + 0.01
+    altitude = kept[:, OUTPUT_NAMES.index("altitude_m")]
+    assert altitude[-1] < 0.0 < altitude[-2]
+    assert chunk.columns["altitude_min_m"][0] == altitude.min()
+    assert chunk.columns["alpha_max_rad"][0] == kept[:, OUTPUT_NAMES.index("alpha_rad")].max()

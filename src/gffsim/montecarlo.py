@@ -844,7 +844,12 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
             history_runs = first + flown[np.asarray(result.history_index, dtype=int)]
             history_time = np.asarray(result.history_time_s, dtype=float)
             histories = np.asarray(result.histories, dtype=float)
-            history_length = np.asarray(result.history_length, dtype=np.int64)
+            # up to the stop: the engine fills the rest with NaN; a diverged run's last
+            # non-finite rows are cut too, so a saved history never holds a NaN
+            finite = np.all(np.isfinite(histories), axis=2)
+            history_length = np.where(
+                finite.all(axis=1), finite.shape[1], np.argmin(finite, axis=1)
+            ).astype(np.int64)
     columns["status"] = status.astype(str)
     columns["stop_reason"] = reason.astype(str)
     columns["stop_time_s"] = stop_time
