@@ -13,10 +13,11 @@ it):
   (the one that agrees with gffsim to 1.3e-7 rad). The baseline of every ratio is the faster.
 - ``montecarlo``: ``gffsim.batch.simulate_batch`` flying 10^4 dispersed aircraft (mass, C_mq,
   C_D0 and I_yy; ``ParameterSet.batch``, trimmed by ``trim_batch``) through the same doublet at
-  a 10 ms step, in aircraft-s/s and as a ratio to JSBSim (goal >= 250, target 1000), with the
-  alpha error of a few aircraft (the first, and those of the smallest and largest C_mq and mass)
-  against ``gffsim.simulate`` at rtol 1e-12 (goal <= 1e-6 rad); then the same batch in moderate
-  turbulence (a seed per aircraft) as a ratio to the still-air batch.
+  10, 25 and 50 ms steps (``--batch-steps``), in aircraft-s/s and as a ratio to JSBSim flown in
+  turns with the batch (goal >= 250, target 1000), each with the alpha error of the first
+  aircraft and of those at both ends of every dispersion against ``gffsim.simulate`` at
+  rtol 1e-12 (goal <= 1e-6 rad; a ratio counts only when it is met); then the same batch in
+  moderate turbulence (a seed per aircraft) at the first step, as a ratio to the still-air one.
 - ``single``: one 20 s doublet by ``gffsim.simulate`` (goal <= 3 ms), and its ratio to JSBSim's.
 - ``turbulence``: a 60 s rehearsal in moderate Dryden turbulence (seed 1) against the same 60 s
   in still air (goal <= 2).
@@ -26,11 +27,13 @@ it):
 - ``startup``: ``python -c "import gffsim"`` and ``gffsim --help`` (console script), median of
   5 fresh interpreters, against ``python -c pass`` (goal <= 0.3 s each).
 - ``memory``: peak resident memory (``getrusage`` maxrss of a child process) of 10^5 aircraft
-  flown in chunks of 4096 through ``trim_batch`` and ``simulate_batch``, keeping every chunk's
-  reductions (goal < 2 GB); with ``--montecarlo-cli``, also of ``gffsim montecarlo`` itself.
+  flown in chunks of 4096 in moderate turbulence through ``trim_batch`` and ``simulate_batch``,
+  keeping every chunk's summary (goal < 2 GB); with ``--montecarlo-cli``, also of
+  ``gffsim montecarlo`` itself (the same flights, chunks and dispersions, no plots).
 
-Times are medians of repeats (``--repeats`` scales them). The machine (cores, threads) and the
-versions are printed first.
+Times are medians of repeats (``--repeats`` scales them). The machine (cores, threads), the
+versions and the load average (other work on the machine slows every figure; JSBSim's rate is
+also given by CPU time, which load disturbs less) are printed first.
 """
 
 from __future__ import annotations
@@ -240,10 +243,8 @@ def montecarlo(
     start = time.perf_counter()
     states, inputs = batch_starts(batch)
     trim_s = time.perf_counter() - start
-    cm_q = theta[:, list(DISPERSIONS).index("Cm_q_per_rad")]
-    mass = theta[:, list(DISPERSIONS).index("mass_kg")]
-    checked = sorted({0, int(cm_q.argmin()), int(cm_q.argmax()), int(mass.argmin())})
-    checked = sorted({*checked, int(mass.argmax())})
+    # the first aircraft and those at both ends of every dispersion
+    checked = sorted({0, *theta.argmin(axis=0).tolist(), *theta.argmax(axis=0).tolist()})
     alpha_column = OUTPUT_NAMES.index("alpha_rad")
     references = {}
 
@@ -525,7 +526,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--aircraft", type=int, default=10_000, help="Monte Carlo batch (10^4)")
     parser.add_argument("--memory-aircraft", type=int, default=100_000, help="memory run (10^5)")
     parser.add_argument(
-        "--batch-steps", default="0.01,0.05", help="Monte Carlo steps [s], comma list"
+        "--batch-steps", default="0.01,0.025,0.05", help="Monte Carlo steps [s], comma list"
     )
     parser.add_argument("--chunk", type=int, default=4096, help="aircraft per chunk, memory run")
     parser.add_argument("--repeats", type=int, default=3, help="repeats of each timing (scaled)")
