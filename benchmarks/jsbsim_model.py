@@ -358,7 +358,10 @@ class JSBSimAircraft:
     step_s
         Fixed JSBSim step [s].
     integrators
-        ``"default"`` (JSBSim's) or ``"ab4"`` (see the module documentation).
+        ``"ab4"`` or ``"default"`` (JSBSim's; see the module documentation).
+    timing
+        How an input is set before JSBSim's frames: ``"split"``, ``"lead"`` or ``"late"``
+        (:func:`frame_inputs`).
     """
 
     def __init__(
@@ -367,7 +370,7 @@ class JSBSimAircraft:
         *,
         step_s: float = 1e-3,
         integrators: str = "ab4",
-        timing: str = "lead",
+        timing: str = "split",
     ) -> None:
         import jsbsim
 
