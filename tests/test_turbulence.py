@@ -791,10 +791,12 @@ def test_the_batch_is_bounded_before_allocation(monkeypatch):
         turbulence.dryden_gusts(np.arange(101) * 0.01, 40.0, 100.0, "light", np.arange(10))
 
 
+@pytest.mark.parametrize("rate_hz", [None, 20.0])
 @pytest.mark.parametrize("grid", [RK4_GRID, STAGE_GRID], ids=["uniform", "irregular"])
-def test_the_batch_memory_is_what_the_docstring_says(grid):
+def test_the_batch_memory_is_what_the_docstring_says(grid, rate_hz):
     # dryden_gusts documents 48 bytes per aircraft per grid point at the peak, plus 72 per
-    # distinct step on an irregular grid (STAGE_GRID has about 30 of 4000 steps distinct)
+    # distinct step on an irregular grid (STAGE_GRID has 16 of 4001 steps distinct); with a
+    # sample rate 32 per grid point and 80 per sample
     import tracemalloc
 
     from gffsim.turbulence import dryden_gusts
@@ -802,10 +804,13 @@ def test_the_batch_memory_is_what_the_docstring_says(grid):
     count = 200
     dryden_gusts(grid[:50], 40.0, 100.0, "light", np.arange(4))  # scipy loaded before
     tracemalloc.start()
-    gusts = dryden_gusts(grid, np.linspace(30.0, 50.0, count), 100.0, "light", np.arange(count))
+    speeds = np.linspace(30.0, 50.0, count)
+    gusts = dryden_gusts(grid, speeds, 100.0, "light", np.arange(count), rate_hz=rate_hz)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     distinct = np.unique(np.diff(grid)).size
     documented = count * (48 * grid.size + 72 * distinct * (distinct < grid.size - 1))
+    if rate_hz is not None:
+        documented = count * (32 * grid.size + 80 * (math.ceil((grid[-1] + 1) * rate_hz) + 1))
     assert gusts.nbytes == 16 * count * grid.size
     assert peak < 1.15 * documented, (peak / (count * grid.size), distinct)

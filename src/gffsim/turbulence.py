@@ -453,8 +453,9 @@ def dryden_gusts(
 
     Memory is the caller's: about 48 bytes per aircraft per grid point at the peak (the three
     noise streams, filtered in place, and the two outputs), plus 72 bytes per aircraft per
-    distinct step length on a non-uniform grid. At most :data:`MAX_TURBULENCE_SAMPLES` aircraft
-    times grid points per call: split a larger batch into chunks.
+    distinct step length on a non-uniform grid; with ``rate_hz``, 32 bytes per aircraft per
+    grid point and 80 per sample. At most :data:`MAX_TURBULENCE_SAMPLES` aircraft times grid
+    points (or samples, if more) per call: split a larger batch into chunks.
 
     Parameters
     ----------
