@@ -795,13 +795,13 @@ def test_the_batch_is_bounded_before_allocation(monkeypatch):
 @pytest.mark.parametrize("grid", [RK4_GRID, STAGE_GRID], ids=["uniform", "irregular"])
 def test_the_batch_memory_is_what_the_docstring_says(grid, rate_hz):
     # dryden_gusts documents 48 bytes per aircraft per grid point at the peak, plus 72 per
-    # distinct step on an irregular grid (STAGE_GRID has 16 of 4001 steps distinct); with a
+    # distinct step on an irregular grid (STAGE_GRID has 16 distinct steps); with a
     # sample rate 32 per grid point and 80 per sample
     import tracemalloc
 
     from gffsim.turbulence import dryden_gusts
 
-    count = 200
+    count, grid = 200, grid[:1001]  # 10 s (STAGE_GRID: 5 s, the switch at 1.2345 s inside)
     dryden_gusts(grid[:50], 40.0, 100.0, "light", np.arange(4))  # scipy loaded before
     tracemalloc.start()
     speeds = np.linspace(30.0, 50.0, count)
