@@ -26,6 +26,7 @@ SUBCOMMANDS = [
     "simulate",
     "modes",
     "envelope",
+    "montecarlo",
     "paper",
     "tunnel",
     "tunnel reduce",

@@ -41,8 +41,18 @@ HEAVY_MODULES = (
     "gffsim.cli_scale",
     "gffsim.cli_aircraft",
 )
-# every command of `gffsim`, as listed before its groups were made lazy
-COMMANDS = {"aircraft", "envelope", "modes", "paper", "scale", "simulate", "trim", "tunnel"}
+# every command of `gffsim` (the lazy group must list each without importing it)
+COMMANDS = {
+    "aircraft",
+    "envelope",
+    "modes",
+    "montecarlo",
+    "paper",
+    "scale",
+    "simulate",
+    "trim",
+    "tunnel",
+}
 
 
 def modules_after(code: str) -> tuple[set[str], subprocess.CompletedProcess[str]]:
