@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from gffsim.dynamics.kernel import STOP_REASONS
 from gffsim.plotting_montecarlo import (
     plot_exceedance,
     plot_fan,
@@ -63,12 +64,14 @@ def test_the_exceedance_bars_are_the_fractions_of_all_runs():
     figure = plot_exceedance(data, alpha_limits_rad=(-0.1, 0.28), title="t")
     bars = figure.axes[0]
     heights = [patch.get_height() for patch in bars.patches]
-    # in the engine's order: ground contact 2, alpha above range 1, alpha below 0, airspeed
-    # collapsed 0, no trim 5
-    assert heights == pytest.approx([2 / 35, 1 / 35, 0, 0, 5 / 35])
+    # in the engine's order of its limits (STOP_REASONS), then no trim: ground contact 2 and
+    # alpha above the range 1 of 35 runs, the other limits 0, no trim 5
+    expected = {"ground contact": 2, "alpha above the model's validity range": 1}
+    assert heights == pytest.approx([expected.get(r, 0) / 35 for r in STOP_REASONS[1:]] + [5 / 35])
     labels = [label.get_text() for label in bars.get_xticklabels()]
-    assert labels == ["ground contact", "alpha above range", "alpha below range",
-                      "airspeed collapsed", "no trim"]  # fmt: skip
+    assert labels[:4] == ["ground contact", "alpha above range", "alpha below range",
+                          "airspeed collapsed"]  # fmt: skip
+    assert labels[-1] == "no trim" and len(labels) == len(STOP_REASONS)
     nz = figure.axes[2].lines[0]
     # P(peak n_z > x) at the sorted values: 1 - k/n
     x, p = nz.get_xdata(), nz.get_ydata()
