@@ -8,6 +8,8 @@ itself (the run's seeds and draws from numpy's SeedSequence).
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import math
 import sys
@@ -52,10 +54,19 @@ def test_montecarlo_is_a_registered_command(capsys):
     assert code == 0 and "montecarlo" in out
 
 
-def test_the_summary_holds_one_row_per_run_with_its_seed_draws_and_reductions(tmp_path, capsys):
-    out = tmp_path / "mc"
-    code, stdout, err = run(capsys, *BASE, "--histories", "3", "--out", str(out))
-    assert code == 0, err
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """One uninterrupted in-process run with plots, that the other runs are compared with."""
+    out = tmp_path_factory.mktemp("reference") / "mc"
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        code = main([*BASE, "--histories", "7", "--out", str(out)])
+    assert code == 0, stderr.getvalue()
+    return out, stdout.getvalue(), stderr.getvalue()
+
+
+def test_the_summary_holds_one_row_per_run_with_its_seed_draws_and_reductions(reference):
+    out, stdout, err = reference
     assert err == ""
     table = summary(out)
     assert table.num_rows == 23
@@ -89,7 +100,7 @@ def test_the_summary_holds_one_row_per_run_with_its_seed_draws_and_reductions(tm
     ):
         assert f"wrote {out / name}" in stdout
     histories = pq.read_table(out / "histories.parquet").to_pydict()
-    assert sorted(set(histories["run"])) == [0, 1, 2]
+    assert sorted(set(histories["run"])) == list(range(7))
     run1 = np.array(histories["run"]) == 1
     time_s = np.array(histories["time_s"])[run1]
     assert time_s[0] == 0.0 and time_s[-1] == pytest.approx(4.0, abs=1e-12)
@@ -101,24 +112,25 @@ def test_the_summary_holds_one_row_per_run_with_its_seed_draws_and_reductions(tm
     assert sorted(p.name for p in (out / "chunks").iterdir()) == [
         *(f"chunk-{i:06d}.parquet" for i in range(5)),
         "history-000000.parquet",
+        "history-000001.parquet",
     ]
 
 
-def test_one_process_and_a_two_worker_cluster_write_the_same_bytes(tmp_path, capsys):
+def test_one_process_and_a_two_worker_cluster_write_the_same_bytes(reference, tmp_path, capsys):
     pytest.importorskip("distributed")
-    alone, cluster = tmp_path / "alone", tmp_path / "cluster"
-    common = [*BASE, "--histories", "6", "--no-plots"]
-    assert run(capsys, *common, "--out", str(alone))[0] == 0
+    alone, cluster = reference[0], tmp_path / "cluster"
+    common = [*BASE, "--histories", "7", "--no-plots"]
     code, _, err = run(capsys, *common, "--out", str(cluster), "--workers", "2")
     assert code == 0, err
     for name in ("summary.parquet", "histories.parquet", "run.json"):
         assert (alone / name).read_bytes() == (cluster / name).read_bytes(), name
 
 
-def test_resume_after_an_interruption_flies_only_the_missing_chunks(tmp_path, capsys, monkeypatch):
-    whole, broken = tmp_path / "whole", tmp_path / "broken"
+def test_resume_after_an_interruption_flies_only_the_missing_chunks(
+    reference, tmp_path, capsys, monkeypatch
+):
+    whole, broken = reference[0], tmp_path / "broken"
     common = [*BASE, "--histories", "7", "--no-plots"]
-    assert run(capsys, *common, "--out", str(whole))[0] == 0
 
     real = montecarlo.fly_chunk
     flown = []
