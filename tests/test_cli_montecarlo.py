@@ -191,6 +191,7 @@ def test_resume_refuses_other_settings_and_a_full_folder_needs_it(tmp_path, caps
         (["--turbulence-ramp", "2"], "--turbulence-ramp needs --turbulence"),
         (["--start", "9"], "would start at or after the end of the run"),
         (["--histories", "20", "--duration", "1800"], "save fewer histories"),
+        (["--runs", "1000000", "--duration", "1800"], "above the 1e+11 bound"),
         (["--from-covariance", "missing.json"], "missing.json: no such file"),
         (["--maneuver", "file:THROTTLE"], "has a throttle column; a Monte Carlo flies the rigid"),
     ],

@@ -57,6 +57,7 @@ from gffsim.inputs import PiecewiseConstant, Sampled
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
+    "MAX_AIRCRAFT_STEPS",
     "MAX_CHUNK_SIZE",
     "MAX_COVARIANCE_PARAMETERS",
     "MAX_HISTORY_SAMPLES",
@@ -86,6 +87,9 @@ MAX_CHUNK_SIZE = 20_000
 """Most runs in one chunk [-]: its aircraft objects and reductions stay within a few MB."""
 MAX_COVARIANCE_PARAMETERS = 64
 """Most parameters in one covariance [-]."""
+MAX_AIRCRAFT_STEPS = 1e11
+"""Most integration steps over all runs (runs x duration / step) [-]: about 2 to 3 hours on
+the 2 cores here, at 1e7 aircraft-steps per second."""
 MAX_HISTORY_SAMPLES = 2_000_000
 """Most samples over all saved histories [-]: runs x samples per run (about 200 MB as a table
 of 13 columns)."""
@@ -632,6 +636,13 @@ class MonteCarloPlan:
             raise InputError(f"history_every = {self.history_every} must be 1 or more")
         if self.master_seed < 0:
             raise InputError(f"master_seed = {self.master_seed} must be 0 or more")
+        steps = self.runs * math.ceil(self.duration_s / self.step_s)
+        if steps > MAX_AIRCRAFT_STEPS:
+            raise InputError(
+                f"--runs {self.runs:,} x --duration {self.duration_s:g} s at "
+                f"{self.step_s:g} s steps is {steps:.3g} aircraft-steps, above the "
+                f"{MAX_AIRCRAFT_STEPS:.3g} bound (hours of computing); fly fewer or shorter runs"
+            )
         rigid = self.aircraft.replace(engine=None, actuator=None, sensors=())
         object.__setattr__(self, "aircraft", rigid)
 
