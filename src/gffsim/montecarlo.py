@@ -536,6 +536,16 @@ def run_seeds(master_seed: int, first: int, stop: int) -> NDArray[np.int64]:
     return np.array([_run_streams(master_seed, i)[1] for i in range(first, stop)], dtype=np.int64)
 
 
+def _draws(
+    dispersions: Dispersions, master_seed: int, first: int, stop: int
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """:func:`draw_values` and :func:`run_seeds` together, each run's streams made once."""
+    streams = [_run_streams(master_seed, i) for i in range(first, stop)]
+    values = [dispersions.draw(generator) for generator, _ in streams]
+    seeds = np.array([seed for _, seed in streams], dtype=np.int64)
+    return np.array(values, dtype=np.float64).reshape(stop - first, len(dispersions.names)), seeds
+
+
 def draw_values(
     dispersions: Dispersions, master_seed: int, first: int, stop: int
 ) -> NDArray[np.float64]:
@@ -556,8 +566,7 @@ def draw_values(
         Shape ``(stop - first, len(dispersions.names))`` [each quantity's unit]. Row k is the
         same whatever ``first`` and ``stop`` are, for run ``first + k``.
     """
-    rows = [dispersions.draw(_run_streams(master_seed, i)[0]) for i in range(first, stop)]
-    return np.array(rows, dtype=float).reshape(stop - first, len(dispersions.names))
+    return _draws(dispersions, master_seed, first, stop)[0]
 
 
 def chunk_bounds(runs: int, chunk_size: int) -> list[tuple[int, int]]:
@@ -755,11 +764,7 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
 
     n = stop - first
     dispersions = plan.dispersions
-    streams = [_run_streams(plan.master_seed, i) for i in range(first, stop)]
-    values = np.array([dispersions.draw(g) for g, _ in streams], dtype=np.float64).reshape(
-        n, len(dispersions.names)
-    )  # as draw_values and run_seeds give them, each stream made once
-    seeds = np.array([seed for _, seed in streams], dtype=np.int64)
+    values, seeds = _draws(dispersions, plan.master_seed, first, stop)
     status = np.full(n, "flown", dtype=object)
     reason = np.full(n, "", dtype=object)
 
