@@ -197,6 +197,20 @@ def test_no_commands_help_loads_scipy_matplotlib_or_numba(path):
     assert loaded == [], (path, loaded[:10])
 
 
+@pytest.mark.parametrize("path", [p for p in PATHS if p[0] == "tunnel"], ids=" ".join)
+def test_tunnel_help_builds_no_file_schema(path):
+    """The pydantic schemas of the tunnel and model files (about 80 ms to build) load when a
+    file is read, not for the help; the built-in names in the help come from the library."""
+    modules, done = modules_after(
+        f"from gffsim.cli import main\ncode = main({[*path, '--help']!r})\nassert code == 0, code\n"
+        "import gffsim.windtunnel.files as files\n"
+        "assert 'ModelFile' not in vars(files) and 'TunnelFile' not in vars(files)"
+    )
+    assert done.returncode == 0, done.stderr
+    assert "gffsim.windtunnel.schema" not in modules
+    assert "gff38" in done.stdout or path == ("tunnel",), done.stdout
+
+
 def test_the_deferred_options_show_the_library_and_the_vehicle_values(capsys):
     """--aircraft and --turbulence-ramp read their values on first use: the help shows the
     shipped model files and the ramp's range, and a default still applies when omitted."""
