@@ -814,3 +814,26 @@ def test_the_batch_memory_is_what_the_docstring_says(grid, rate_hz):
         documented = count * (32 * grid.size + 80 * (math.ceil((grid[-1] + 1) * rate_hz) + 1))
     assert gusts.nbytes == 16 * count * grid.size
     assert peak < 1.15 * documented, (peak / (count * grid.size), distinct)
+
+
+def test_the_wind_at_an_array_of_times_is_the_wind_at_each_time():
+    # simulate reads the wind at all its RK4 stage times in one call: the same numbers as one
+    # time at a time, ramp and gust included, in the shape of the times given
+    from gffsim.turbulence import make_wind
+
+    wind = make_wind(
+        duration_s=12.0,
+        airspeed_mps=40.0,
+        altitude_m=100.0,
+        turbulence="moderate",
+        gusts=(DiscreteGust("w", 2.0, start_s=3.0, duration_s=1.0),),
+        seed=21,
+        ramp_s=5.0,
+    )
+    times = np.random.default_rng(3).uniform(0.0, 12.0, (50, 4))
+    u, w = wind(times)
+    assert u.shape == w.shape == (50, 4)
+    one_by_one = np.array([[wind(float(t)) for t in row] for row in times])
+    np.testing.assert_array_equal(u, one_by_one[..., 0])
+    np.testing.assert_array_equal(w, one_by_one[..., 1])
+    assert np.abs(w).max() > 0.5  # the gust and the turbulence are there

@@ -191,9 +191,10 @@ def dryden_psd(
 # the first sample is drawn from them, so the series is stationary from its first sample.
 
 
-# Grid points up to which the recursion is a loop over the steps (vectorised over aircraft: about
-# 6 us a step for one aircraft, 0.1 us an aircraft-step for a thousand); beyond, on a uniform
-# grid, scipy's lfilter (about 40 ns a sample, with no loop in Python).
+# Grid points up to which the recursion is a loop over the steps, vectorised over aircraft (here,
+# noise included: about 9 us a step for one aircraft, 0.15 us an aircraft-step for a thousand);
+# beyond, on a uniform grid, scipy's lfilter (about 0.13 us a sample, with no loop in Python).
+# 20 000 points: a batch's 100 s at 10 ms (ends and middles), or a single run's 1000 s at 20 Hz.
 _STEP_LOOP_MAX_POINTS = 20_000
 
 
@@ -363,9 +364,9 @@ def turbulence_sample_count(
     Parameters
     ----------
     parameters
-        From :func:`dryden_parameters`.
+        From :func:`dryden_parameters` (the count does not depend on it: there is no burn-in).
     airspeed_mps
-        Speed through the frozen field [m/s], positive.
+        Speed through the frozen field [m/s], positive (nor on it).
     duration_s
         Length [s].
     rate_hz
@@ -374,8 +375,7 @@ def turbulence_sample_count(
     Returns
     -------
     float
-        ``duration * rate + 2``, at least the ``ceil(duration * rate) + 1`` samples drawn (the
-        first sample is stationary: there is no burn-in).
+        ``duration * rate + 2``, at least the ``ceil(duration * rate) + 1`` samples drawn.
     """
     if not (math.isfinite(rate_hz) and rate_hz > 0 and math.isfinite(duration_s)):
         raise InputError(f"turbulence sample rate {rate_hz:g} Hz must be a positive number")
