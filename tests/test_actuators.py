@@ -45,22 +45,21 @@ def test_gff14_servo_values(gff14, servo):
 def test_large_doublet_stays_inside_position_and_rate_limits(agile, trim_40mps, servo):
     # +-40 deg about a +7.9 deg trim: the command goes far beyond both limits
     command = doublet(40 * DEG, 1.0, 0.5)
-    run = simulate(
-        agile,
-        trim_40mps,
-        2.5,
-        elevator=command,
-        rate_hz=2000.0,
-        setup=FlightTestSetup(actuator=True),
-    )
+    flight = {"elevator": command, "rate_hz": 2000.0, "setup": FlightTestSetup(actuator=True)}
+    run = simulate(agile, trim_40mps, 2.5, **flight)
     assert run.completed
     surface = run.elevator_rad
     assert surface.max() <= 25 * DEG + 1e-9 and surface.min() >= -25 * DEG - 1e-9
     assert surface.max() > 24.9 * DEG and surface.min() < -24.9 * DEG  # it does get there
     rate = np.diff(surface) / np.diff(run.time_s)
-    assert np.abs(rate).max() <= 300 * DEG * (1 + 1e-6)
+    # samples between the 1 ms steps come from RK4's third-order continuous extension, which
+    # rounds the rate limit's corners: up to 6e-4 over it there (the adaptive method: 3e-14)
+    assert np.abs(rate).max() <= 300 * DEG * (1 + 1e-3)
     assert np.abs(rate).max() >= 299.9 * DEG  # and moves at the limit
     assert run.extra["elevator_cmd_rad"].max() == pytest.approx(trim_40mps.elevator_rad + 40 * DEG)
+    # the fixed step resolves the kinks: alpha within 1e-6 rad of the adaptive method
+    reference = simulate(agile, trim_40mps, 2.5, **flight, rtol=1e-12, atol=1e-14)
+    assert np.abs(run.alpha_rad - reference.alpha_rad).max() < 1e-6
 
 
 def test_step_response_is_a_ramp_then_a_lag(agile, trim_40mps, servo):
@@ -99,7 +98,9 @@ def test_step_response_is_a_ramp_then_a_lag(agile, trim_40mps, servo):
     )
     tail = t > 0.2 + t_ramp
     expected = -25 * DEG + 15 * DEG * np.exp(-(t[tail] - 0.2 - t_ramp) / 0.05)
-    np.testing.assert_allclose(run.elevator_rad[tail], expected, atol=1e-7)
+    # the ramp ends between two fixed steps: RK4 steps over that corner to within 7e-7 rad
+    # (the adaptive method, which finds it, to 1e-8)
+    np.testing.assert_allclose(run.elevator_rad[tail], expected, atol=1e-6)
 
 
 def test_the_servo_stops_at_the_aircraft_limits_when_they_change(agile, trim_40mps):
@@ -125,7 +126,7 @@ def test_the_servo_stops_at_the_aircraft_limits_when_they_change(agile, trim_40m
     )
     tail = t > 0.2 + t_ramp
     expected = -10 * DEG + 15 * DEG * np.exp(-(t[tail] - 0.2 - t_ramp) / 0.05)
-    np.testing.assert_allclose(run.elevator_rad[tail], expected, atol=1e-7)
+    np.testing.assert_allclose(run.elevator_rad[tail], expected, atol=1e-6)  # as above
     assert run.elevator_rad.min() >= -10 * DEG - 1e-9
 
 

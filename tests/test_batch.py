@@ -179,3 +179,49 @@ def test_importing_the_engine_does_not_import_numba():
     code = "import sys, gffsim.batch; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_the_vehicle_in_a_batch_equals_simulate(gff):
+    # engine spool, servo and fuel burn: the batch's row and simulate fly the same kernel
+    from gffsim.vehicle import FlightTestSetup
+
+    t = trim(gff, 40.0, 100.0)
+    throttle = step(0.3, 3.0)
+    run = simulate(
+        gff,
+        t,
+        10.0,
+        elevator=DOUBLET,
+        throttle_increment=throttle,
+        setup=FlightTestSetup(engine=True, actuator=True, burn_fuel=True),
+    )
+    result = simulate_batch(
+        gff,
+        [t, t],
+        10.0,
+        elevator=DOUBLET,
+        throttle=throttle,
+        engine=True,
+        actuator=True,
+        burn_fuel=True,
+        histories=1,
+        history_every=10,  # the servo makes 1 ms steps: every tenth is simulate's 100 Hz
+    )
+    np.testing.assert_allclose(result.history_time_s, run.time_s, atol=1e-12)
+    np.testing.assert_allclose(result.history("alpha_rad")[0], run.alpha_rad, atol=1e-12)
+    np.testing.assert_allclose(result.history("nz_g")[0], run.extra["nz_g"], atol=1e-10)
+    # the peak over every 1 ms step: at or above the peak of the 100 Hz samples, and close
+    peak = result.reductions["alpha_rad_max"][1]
+    assert run.alpha_rad.max() - 1e-12 <= peak < run.alpha_rad.max() + 1e-5
+    # and the engine did something: more throttle, more speed than the rigid aircraft
+    rigid = simulate_batch(gff, t, 10.0, elevator=DOUBLET)
+    assert result.final_states[0, 0] > rigid.final_states[0, 0] + 1.0
+
+
+def test_subsystems_the_aircraft_lacks_are_refused(gff):
+    t = trim(gff, 40.0, 100.0)
+    bare = gff.replace(engine=None, actuator=None)
+    with pytest.raises(InputError, match=r"engine=True: the aircraft has no \[engine\] table"):
+        simulate_batch(bare, t, 1.0, engine=True)
+    with pytest.raises(InputError, match="burn_fuel needs engine=True"):
+        simulate_batch(gff, t, 1.0, burn_fuel=True)

@@ -50,7 +50,7 @@ def _doublet_path(compiled: bool):
         commands[:, k, 0] = signal(times)
     return fly_path(
         kernel_parameters(aircraft)[0],
-        t.state,
+        np.concatenate((t.state, t.inputs, [0.0])),  # the servo and spool states unused
         t.inputs,
         grid,
         commands,

@@ -455,13 +455,22 @@ def _doublet_pair(original: Aircraft, n: float):
     assert twin.elevator_rad == pytest.approx(base.elevator_rad, abs=1e-14)
     assert twin.thrust_N == pytest.approx(base.thrust_N * n**3, rel=1e-12)
     amplitude = math.radians(1.0)
-    a = simulate(original, base, DURATION_S, elevator=doublet(amplitude, 1.0, 0.5), rate_hz=RATE_HZ)
+    # adaptive, whose tolerances are relative: the twins are integrated alike
+    a = simulate(
+        original,
+        base,
+        DURATION_S,
+        elevator=doublet(amplitude, 1.0, 0.5),
+        rate_hz=RATE_HZ,
+        method="adaptive",
+    )
     b = simulate(
         scaled,
         twin,
         DURATION_S * root * (1 + 1e-9),  # the same number of samples despite rounding
         elevator=doublet(amplitude, 1.0 * root, 0.5 * root),
         rate_hz=RATE_HZ / root,  # samples at k sqrt(n) / 50 s: the same instants, scaled
+        method="adaptive",
     )
     assert a.completed and b.completed and a.time_s.size == b.time_s.size == 501
     np.testing.assert_allclose(b.time_s, a.time_s * root, rtol=1e-13, atol=1e-12)
@@ -485,7 +494,7 @@ def uniform_air(monkeypatch):
     """The ISA density at 100 m everywhere: the one term that does not scale, made constant."""
     rho = float(isa(ALTITUDE_M).density_kgpm3)
     monkeypatch.setattr(
-        gffsim.dynamics.longitudinal, "density_kgpm3", lambda h: np.full(np.shape(h), rho)
+        gffsim.dynamics.longitudinal, "_density", lambda h: np.full(np.shape(h), rho)[()]
     )
 
 

@@ -3,6 +3,7 @@ independence, accuracy against a second integrator, stop events and outputs."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import sys
@@ -316,6 +317,16 @@ def test_a_servo_time_constant_of_1e_300_s_is_refused_as_stiff(gff14, trim_40mps
         2.0,
         elevator=DOUBLET,
         setup=FlightTestSetup(actuator=True),
+        method="adaptive",
+    )
+    # fixed steps of 1/50 of that lag: 1e302 of them
+    _refused_quickly(
+        r"steps of at most 2e-302 s \(the servo's time_constant_s is 1e-300 s\)",
+        gff14.replace(actuator=servo),
+        trim_40mps,
+        2.0,
+        elevator=DOUBLET,
+        setup=FlightTestSetup(actuator=True),
     )
     # an airframe with a vanishing inertia is as stiff (pitch damping M_q ~ 1 / I_yy)
     _refused_quickly(
@@ -599,16 +610,16 @@ def test_a_sampled_input_is_not_restarted_at_every_sample(gff14, trim_40mps, mon
 
     monkeypatch.setattr(module, "vehicle_rates", counted)
     t, u = _logged_elevator(60.0)
-    # the rigid aircraft: the compiled kernel flies it, no Python right-hand side is called
+    # the compiled kernel flies the whole vehicle: no Python right-hand side is called, with
+    # or without the servo and engine
     simulate(gff14, trim_40mps, 60.0, elevator=Sampled(t, u))
-    assert calls == []
-    # with the servo, Python RK4: four evaluations per step, and the steps end on the 6000
-    # samples (a fixed step of at most 10 ms and a quarter of the servo's lag); restarting
-    # DOP853 at each sample costs at least 14 (its start-up and one step of 12)
-    setup = module.FlightTestSetup(actuator=True)
-    limit_s = module._fixed_step_limit(gff14, setup, trim_40mps.state)
+    setup = module.FlightTestSetup(actuator=True, engine=True)
     simulate(gff14, trim_40mps, 60.0, elevator=Sampled(t, u), setup=setup)
-    assert len(calls) == 4 * 6000 * math.ceil(0.01 / limit_s - 1e-9)
+    assert calls == []
+    # the adaptive method restarts DOP853 at every sample: its start-up and a step of 12
+    # evaluations, at least 14 per sample
+    simulate(gff14, trim_40mps, 0.5, elevator=Sampled(t, u), method="adaptive")
+    assert len(calls) >= 14 * 50
 
 
 def test_a_sampled_input_stops_on_the_same_event_as_its_manoeuvre(gff14, trim_40mps):
@@ -641,11 +652,11 @@ def test_a_sampled_input_with_a_stiff_servo_is_refused_before_the_work(gff14, tr
     from gffsim.inputs import Sampled
     from gffsim.vehicle import FlightTestSetup
 
-    # 1e-7 s: steps of 2.5e-8 s, 4e8 of them for 10 s, beyond the bound of the work
+    # 1e-7 s: steps of tau / 50 = 2e-9 s, 5e9 of them for 10 s, beyond the bound of the work
     servo = Actuator(time_constant_s=1e-7, rate_limit_radps=5.0)
     t, u = _logged_elevator(10.0)
     start = time.perf_counter()
-    with pytest.raises(InputError, match=r"fixed steps of at most 2\.5e-08 s \(the servo's"):
+    with pytest.raises(InputError, match=r"fixed steps of at most 2e-09 s \(the servo's"):
         simulate(
             gff14.replace(actuator=servo),
             trim_40mps,
@@ -684,3 +695,45 @@ def test_a_sampled_elevator_beyond_the_limits_is_refused(gff14, trim_40mps):
     samples = Sampled([0.0, 1.0, 2.0], [0.0, math.radians(20.0), 0.0])
     with pytest.raises(InputError, match="beyond the limit"):
         simulate(gff14, trim_40mps, 3.0, elevator=samples)
+
+
+def test_the_compiled_vehicle_matches_the_adaptive_composition(gff14, trim_40mps):
+    # two implementations of the servo, the spool and the fuel: the kernel's (RK4, compiled)
+    # and vehicle.py's over Actuator and Engine (DOP853 at rtol 1e-12)
+    from gffsim.vehicle import FlightTestSetup
+
+    setup = FlightTestSetup(engine=True, actuator=True, burn_fuel=True)
+    kwargs = {
+        "elevator": DOUBLET,
+        "throttle_increment": step(0.3, 3.0) + step(-0.4, 8.0),
+        "setup": setup,
+    }
+    fixed = simulate(gff14, trim_40mps, 15.0, **kwargs)
+    reference = simulate(gff14, trim_40mps, 15.0, rtol=1e-12, atol=1e-14, **kwargs)
+    assert fixed.columns == reference.columns
+    assert np.abs(fixed.alpha_rad - reference.alpha_rad).max() < 1e-6
+    assert np.abs(fixed.thrust_N - reference.thrust_N).max() < 1e-4
+    assert np.abs(fixed.extra["fuel_burned_kg"] - reference.extra["fuel_burned_kg"]).max() < 1e-8
+    assert np.ptp(fixed.thrust_N) > 30.0  # the spool really moved
+    assert np.ptp(fixed.extra["elevator_cmd_rad"] - fixed.elevator_rad) > 1e-3  # the servo lags
+
+
+def test_fuel_exhaustion_stops_the_compiled_run_where_the_adaptive_one_stops(gff14, trim_40mps):
+    from gffsim.vehicle import FlightTestSetup
+
+    thirsty = gff14.replace(engine=dataclasses.replace(gff14.engine, fuel_capacity_kg=0.01))
+    setup = FlightTestSetup(engine=True, burn_fuel=True)
+    fixed = simulate(thirsty, trim_40mps, 30.0, setup=setup)
+    reference = simulate(thirsty, trim_40mps, 30.0, setup=setup, rtol=1e-12, atol=1e-14)
+    assert fixed.stop_reason.startswith("fuel exhausted")
+    assert fixed.stop_reason == reference.stop_reason
+    assert abs(fixed.stop_time_s - reference.stop_time_s) < 1e-6
+    # by hand: at the trim thrust the flow is constant, so the 10 g last capacity / flow
+    engine = gff14.engine
+    fraction = (trim_40mps.thrust_N - gff14.thrust_idle_N) / (
+        gff14.thrust_max_N - gff14.thrust_idle_N
+    )
+    flow = engine.fuel_flow_idle_kgps + fraction * (
+        engine.fuel_flow_max_kgps - engine.fuel_flow_idle_kgps
+    )
+    assert fixed.stop_time_s == pytest.approx(0.01 / flow, rel=1e-9)

@@ -115,9 +115,9 @@ if TYPE_CHECKING:  # what the names are, for type checkers and IDEs
     from gffsim.dynamics import Input, State, longitudinal_derivatives, observations
     from gffsim.errors import GffsimError, InputError, ModelFileError, NoSolutionError, TrimError
     from gffsim.inputs import PiecewiseConstant, Sampled, doublet, pulse, step, three_two_one_one
+    from gffsim.paper import reproduce_paper
     from gffsim.parameters import ParameterSet
     from gffsim.sensitivity import Sensitivities, output_sensitivities
-    from gffsim.paper import reproduce_paper
     from gffsim.simulate import SimulationResult, simulate
     from gffsim.trim import BatchTrim, TrimResult, trim, trim_batch
 

@@ -36,6 +36,8 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.dynamics.kernel", "limit_margins", False),
     ("gffsim.dynamics.kernel", "local_density", False),
     ("gffsim.dynamics.kernel", "_shifted", False),
+    ("gffsim.dynamics.kernel", "applied", False),
+    ("gffsim.dynamics.kernel", "vehicle_rates", False),
     ("gffsim.dynamics.kernel", "rk4_step", False),
     ("gffsim.integrator", "_extremes", False),
     ("gffsim.integrator", "path_loop", False),

@@ -25,10 +25,20 @@ from numpy.typing import ArrayLike, NDArray
 
 from gffsim import _numba
 from gffsim.aircraft.model import Aircraft
-from gffsim.dynamics.kernel import OUTPUT_NAMES, OUTPUT_UNITS, STOP_REASONS, kernel_parameters
+from gffsim.dynamics.kernel import (
+    OUTPUT_NAMES,
+    OUTPUT_UNITS,
+    P_SERVO_TAU,
+    P_SPOOL_UP,
+    P_THRUST_IDLE,
+    P_THRUST_MAX,
+    STOP_REASONS,
+    VEHICLE_STATES,
+    kernel_parameters,
+)
 from gffsim.errors import InputError
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
-from gffsim.integrator import batch_loop_numpy, stage_times, step_grid
+from gffsim.integrator import SERVO_STEP_LAGS, batch_loop_numpy, stage_times, step_grid
 from gffsim.trim import TrimResult
 
 __all__ = [
@@ -219,6 +229,10 @@ def simulate_batch(
     turbulence: str | None = None,
     seeds: ArrayLike | None = None,
     turbulence_ramp_s: float = 5.0,
+    throttle: PiecewiseConstant | Sampled | None = None,
+    engine: bool = False,
+    actuator: bool = False,
+    burn_fuel: bool = False,
     step_s: float = 0.01,
     histories: int | Sequence[int] = 0,
     history_every: int = 1,
@@ -250,8 +264,18 @@ def simulate_batch(
         the same gusts in any batch, alone or in any chunk.
     turbulence_ramp_s
         Raised-cosine ramp-in of the turbulence [s].
+    throttle
+        Throttle increment over each aircraft's trim throttle [-] (with ``engine``); the
+        engine clips the sum to 0-1.
+    engine, actuator, burn_fuel
+        Fly the aircraft's engine spool (the power input is then the throttle), its elevator
+        servo, and fuel burn (with ``engine``; a flight stops when the fuel is gone). The
+        aircraft must have them (``[engine]`` and ``[actuator]`` of its model file); every
+        aircraft of a batch shares one engine and one servo model, with its own limits.
     step_s
-        Longest step [s], 1e-4 to 0.05; steps also end on every switch of the inputs.
+        Longest step [s], 1e-4 to 0.05; steps also end on every switch of the inputs. With the
+        servo, at most 1/50 of its lag (as :func:`gffsim.simulate.simulate`): its rate and
+        position limits are corners that a longer step rounds.
     histories
         How many aircraft (the first K) keep full histories, or their indices.
     history_every
@@ -299,8 +323,32 @@ def simulate_batch(
     params = np.ascontiguousarray(np.broadcast_to(params, (count, params.shape[1])))
     states, base = _starts(start, base_inputs, count)
 
+    if burn_fuel and not engine:
+        raise InputError("burn_fuel needs engine=True")
+    if engine and thrust is not None:
+        raise InputError("with engine=True, drive the engine with throttle, not thrust")
+    if throttle is not None and not engine:
+        raise InputError("throttle needs engine=True (the throttle drives the engine)")
+    for flag, first, name in ((engine, P_SPOOL_UP, "engine"), (actuator, P_SERVO_TAU, "actuator")):
+        if flag and not np.all(np.isfinite(params[:, first])):
+            raise InputError(f"{name}=True: the aircraft has no [{name}] table")
+    if actuator:  # the servo's limits are kinks: steps of at most 1/50 of its lag (simulate's)
+        step_s = min(step_s, SERVO_STEP_LAGS * float(np.min(params[:, P_SERVO_TAU])))
     elevator_signal = elevator if elevator is not None else zero()
-    thrust_signal = thrust if thrust is not None else zero()
+    power = throttle if engine else thrust
+    thrust_signal = power if power is not None else zero()
+    # the kernel's vehicle state: rigid body, servo position, spool thrust, fuel burned
+    states = np.column_stack((states, base, np.zeros(count)))
+    if engine:
+        idle, most = params[:, P_THRUST_IDLE], params[:, P_THRUST_MAX]
+        outside = (base[:, 1] < idle) | (base[:, 1] > most) | ~(idle < most)
+        if outside.any():
+            row = int(np.flatnonzero(outside)[0])
+            raise InputError(
+                f"aircraft {row}: thrust {base[row, 1]:.1f} N is outside its engine's range "
+                f"{idle[row]:g} to {most[row]:g} N"
+            )
+        base = np.column_stack((base[:, 0], (base[:, 1] - idle) / (most - idle)))
     switches = np.union1d(elevator_signal.breakpoints_s, thrust_signal.breakpoints_s)
     inner = switches[(switches > 0) & (switches < duration_s)]
     if duration_s / step_s + inner.size > MAX_GRID_STEPS:
@@ -336,7 +384,7 @@ def simulate_batch(
             raise InputError(f"seeds has {seed_array.size} entries for {count} aircraft")
 
     reductions = np.empty((count, 2 * len(OUTPUT_NAMES)))
-    final = np.empty((count, 6))
+    final = np.empty((count, VEHICLE_STATES))
     stop_code = np.empty(count, dtype=np.int64)
     stop_time = np.empty(count)
     loop = _numba.compiled().batch_loop if chosen == "numba" else batch_loop_numpy
@@ -357,6 +405,7 @@ def simulate_batch(
             commands,
             wind,
             windy,
+            (bool(actuator), bool(engine), bool(burn_fuel)),
             float(ground_altitude_m),
             float(min_airspeed_mps),
             np.ascontiguousarray(chunk_slot),
@@ -371,7 +420,7 @@ def simulate_batch(
     return BatchResult(
         grid_s=grid,
         reductions={name: reductions[:, j].copy() for j, name in enumerate(names)},
-        final_states=final,
+        final_states=final[:, :6].copy(),
         stop_code=stop_code,
         stop_time_s=stop_time,
         history_index=rows,

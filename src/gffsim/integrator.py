@@ -38,6 +38,8 @@ from gffsim.dynamics.kernel import (
     OUTPUT_NAMES,
     P_MASS,
     STOP_REASONS,
+    VEHICLE_STATES,
+    applied,
     flow,
     limit_margins,
     local_density,
@@ -47,6 +49,7 @@ from gffsim.dynamics.kernel import (
 
 __all__ = [
     "DIVERGED",
+    "SERVO_STEP_LAGS",
     "batch_loop",
     "batch_loop_numpy",
     "fly_path",
@@ -57,9 +60,15 @@ __all__ = [
 
 prange = range  # numba.prange in the compiled copy (gffsim._numba)
 
+SERVO_STEP_LAGS = 0.02
+"""With a servo, fixed steps of at most this many of its lags: its rate and position limits are
+corners in the equations that longer steps round (see gffsim.simulate._fixed_step_limit)."""
+
 DIVERGED = len(STOP_REASONS)
 """Stop code of a run whose state became infinite or NaN."""
 _OUTPUTS = len(OUTPUT_NAMES)
+_STATES = VEHICLE_STATES
+_LIMITS = len(STOP_REASONS) - 1
 
 
 def step_grid(edges_s: NDArray[np.float64], max_step_s: float) -> NDArray[np.float64]:
@@ -149,6 +158,7 @@ def path_loop(
     commands: Any,
     wind: Any,
     windy: bool,
+    vehicle: Any,
     ground_m: float,
     min_airspeed_mps: float,
     states: Any,
@@ -159,11 +169,12 @@ def path_loop(
     Parameters
     ----------
     p
-        Parameters, shape ``(15,)`` (:func:`gffsim.dynamics.kernel.kernel_parameters` row).
+        Parameters (:func:`gffsim.dynamics.kernel.kernel_parameters` row).
     z0
-        Start state, shape ``(6,)``.
+        Start vehicle state, shape ``(9,)`` (:data:`~gffsim.dynamics.kernel.VEHICLE_STATES`).
     base
-        Base elevator [rad] and thrust [N], shape ``(2,)``, to which ``commands`` add.
+        Base elevator [rad] and thrust [N] (or throttle [-] with an engine), shape ``(2,)``,
+        to which ``commands`` add.
     grid
         Step ends [s], shape ``(n + 1,)``.
     commands, wind
@@ -171,10 +182,12 @@ def path_loop(
         ``wind`` of shape ``(2 n + 1, 2)`` or ``(0, 2)``.
     windy
         True when ``wind`` is given.
+    vehicle
+        ``(servo, engine, burn_fuel)``: the subsystems flown.
     ground_m, min_airspeed_mps
         Stop limits: ground altitude [m] and airspeed floor [m/s].
     states, stages
-        Filled in: states ``(n + 1, 6)`` at the step ends, stage derivatives ``(n, 4, 6)``.
+        Filled in: states ``(n + 1, 9)`` at the step ends, stage derivatives ``(n, 4, 9)``.
 
     Returns
     -------
@@ -184,10 +197,9 @@ def path_loop(
         if the state stopped being finite.
     """
     n = grid.shape[0] - 1
-    z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5])
-    for j in range(6):
+    z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], z0[6], z0[7], z0[8])
+    for j in range(_STATES):
         states[0, j] = z0[j]
-    mass = p[P_MASS]
     gust_u = (0.0, 0.0, 0.0)
     gust_w = (0.0, 0.0, 0.0)
     density = local_density(z[4])
@@ -198,7 +210,7 @@ def path_loop(
             base[0] + commands[k, 1, 0],
             base[0] + commands[k, 2, 0],
         )
-        thrust = (
+        power = (
             base[1] + commands[k, 0, 1],
             base[1] + commands[k, 1, 1],
             base[1] + commands[k, 2, 1],
@@ -207,11 +219,11 @@ def path_loop(
             gust_u = (wind[2 * k, 0], wind[2 * k + 1, 0], wind[2 * k + 2, 0])
             gust_w = (wind[2 * k, 1], wind[2 * k + 1, 1], wind[2 * k + 2, 1])
         z, k1, k2, k3, k4 = rk4_step(
-            z, step, elevator, thrust, gust_u, gust_w, windy, mass, density, p
+            z, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
         )
         density = local_density(z[4])
         total = 0.0
-        for j in range(6):
+        for j in range(_STATES):
             states[k + 1, j] = z[j]
             stages[k, 0, j] = k1[j]
             stages[k, 1, j] = k2[j]
@@ -220,11 +232,10 @@ def path_loop(
             total += z[j]
         if not math.isfinite(total):
             return k + 1, -1
-        margins = limit_margins(
-            z, flow(z, gust_u[2], gust_w[2], windy), ground_m, min_airspeed_mps, p
-        )
+        air = flow(z, gust_u[2], gust_w[2], windy)
+        margins = limit_margins(z, air, ground_m, min_airspeed_mps, vehicle[2], p)
         fired = 0
-        for j in range(4):
+        for j in range(_LIMITS):
             if margins[j] <= 0.0:
                 fired |= 1 << j
         if fired:
@@ -240,6 +251,7 @@ def batch_loop(
     commands: Any,
     wind: Any,
     windy: bool,
+    vehicle: Any,
     ground_m: float,
     min_airspeed_mps: float,
     slot: Any,
@@ -255,12 +267,12 @@ def batch_loop(
     Parameters
     ----------
     params
-        Parameters, shape ``(N, 15)``.
+        Parameters, one row per aircraft (:func:`gffsim.dynamics.kernel.kernel_parameters`).
     z0
-        Start states, shape ``(N, 6)``.
+        Start vehicle states, shape ``(N, 9)``.
     base
-        Base elevator [rad] and thrust [N] of each aircraft, shape ``(N, 2)``.
-    grid, commands, wind, windy, ground_m, min_airspeed_mps
+        Base elevator [rad] and thrust [N] (or throttle [-]) of each aircraft, shape ``(N, 2)``.
+    grid, commands, wind, windy, vehicle, ground_m, min_airspeed_mps
         As for :func:`path_loop`, with a leading axis of 1 or N on ``commands`` and ``wind``.
     slot
         Row of ``histories`` that each aircraft fills, or -1, shape ``(N,)``.
@@ -270,7 +282,7 @@ def batch_loop(
         Filled in, shape ``(N, 2 * 12)``: the peak of each output of
         :data:`~gffsim.dynamics.kernel.OUTPUT_NAMES`, then its minimum, up to the stop.
     final, stop_code, stop_time
-        Filled in: last state ``(N, 6)``, stop code ``(N,)`` (0 completed, j for
+        Filled in: last state ``(N, 9)``, stop code ``(N,)`` (0 completed, j for
         STOP_REASONS[j], :data:`DIVERGED`), stop time [s] ``(N,)``.
     histories
         Filled in where ``slot`` points, shape ``(K, n // every + 1, 12)`` (left as given after
@@ -280,36 +292,45 @@ def batch_loop(
     n = grid.shape[0] - 1
     command_sets = commands.shape[0]
     wind_sets = max(wind.shape[0], 1)
+    servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
     for i in prange(count):
         p = params[i]
         c = i % command_sets  # 0 when all aircraft share one set
         w = i % wind_sets
-        mass = p[P_MASS]
-        z = (z0[i, 0], z0[i, 1], z0[i, 2], z0[i, 3], z0[i, 4], z0[i, 5])
+        z = (
+            z0[i, 0],
+            z0[i, 1],
+            z0[i, 2],
+            z0[i, 3],
+            z0[i, 4],
+            z0[i, 5],
+            z0[i, 6],
+            z0[i, 7],
+            z0[i, 8],
+        )
         gust_u = (0.0, 0.0, 0.0)
         gust_w = (0.0, 0.0, 0.0)
         if windy:
             gust_u = (wind[w, 0, 0], 0.0, 0.0)
             gust_w = (wind[w, 0, 1], 0.0, 0.0)
         air = flow(z, gust_u[0], gust_w[0], windy)
-        elevator_base, thrust_base = base[i, 0], base[i, 1]
+        elevator_base, power_base = base[i, 0], base[i, 1]
         density = local_density(z[4])
-        y = observe(
+        acting = applied(
             z,
-            air,
             elevator_base + commands[c, 0, 0, 0],
-            thrust_base + commands[c, 0, 0, 1],
-            mass,
-            density[0],
-            p,
+            power_base + commands[c, 0, 0, 1],
+            servo,
+            engine,
         )
+        y = observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p)
         high = y
         low = y
         row = slot[i]
         if row >= 0:
             for j in range(_OUTPUTS):
                 histories[row, 0, j] = y[j]
-        before = limit_margins(z, air, ground_m, min_airspeed_mps, p)
+        before = limit_margins(z, air, ground_m, min_airspeed_mps, burn, p)
         code = 0
         t_stop = grid[n]
         for k in range(n):
@@ -319,19 +340,19 @@ def batch_loop(
                 elevator_base + commands[c, k, 1, 0],
                 elevator_base + commands[c, k, 2, 0],
             )
-            thrust = (
-                thrust_base + commands[c, k, 0, 1],
-                thrust_base + commands[c, k, 1, 1],
-                thrust_base + commands[c, k, 2, 1],
+            power = (
+                power_base + commands[c, k, 0, 1],
+                power_base + commands[c, k, 1, 1],
+                power_base + commands[c, k, 2, 1],
             )
             if windy:
                 gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
                 gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
             z_new, _, _, _, _ = rk4_step(
-                z, step, elevator, thrust, gust_u, gust_w, windy, mass, density, p
+                z, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
             )
             total = 0.0
-            for j in range(6):
+            for j in range(_STATES):
                 total += z_new[j]
             if not math.isfinite(total):
                 code = DIVERGED
@@ -340,13 +361,14 @@ def batch_loop(
             z = z_new
             density = local_density(z[4])
             air = flow(z, gust_u[2], gust_w[2], windy)
-            y = observe(z, air, elevator[2], thrust[2], mass, density[0], p)
+            acting = applied(z, elevator[2], power[2], servo, engine)
+            y = observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p)
             high, low = _extremes(high, low, y)
             if row >= 0 and (k + 1) % every == 0:
                 for j in range(_OUTPUTS):
                     histories[row, (k + 1) // every, j] = y[j]
-            margins = limit_margins(z, air, ground_m, min_airspeed_mps, p)
-            for j in range(4):
+            margins = limit_margins(z, air, ground_m, min_airspeed_mps, burn, p)
+            for j in range(_LIMITS):
                 if margins[j] <= 0.0:
                     # where the margin, linear over the step, crosses zero
                     t_cross = grid[k] + step * before[j] / (before[j] - margins[j])
@@ -359,7 +381,7 @@ def batch_loop(
         for j in range(_OUTPUTS):
             reductions[i, j] = high[j]
             reductions[i, _OUTPUTS + j] = low[j]
-        for j in range(6):
+        for j in range(_STATES):
             final[i, j] = z[j]
         stop_code[i] = code
         stop_time[i] = t_stop
@@ -373,6 +395,7 @@ def batch_loop_numpy(
     commands: Any,
     wind: Any,
     windy: bool,
+    vehicle: Any,
     ground_m: float,
     min_airspeed_mps: float,
     slot: Any,
@@ -390,7 +413,9 @@ def batch_loop_numpy(
 
     Parameters
     ----------
-    params, z0, base, grid, commands, wind, windy, ground_m, min_airspeed_mps, slot, every
+    params, z0, base, grid, commands, wind, windy, vehicle, ground_m, min_airspeed_mps
+        As for :func:`batch_loop`.
+    slot, every
         As for :func:`batch_loop`.
     reductions, final, stop_code, stop_time, histories
         Filled in, as by :func:`batch_loop`.
@@ -398,36 +423,34 @@ def batch_loop_numpy(
     count = z0.shape[0]
     n = grid.shape[0] - 1
     p = params.T  # p[k] is the array of parameter k over the aircraft
-    mass = p[P_MASS]
+    servo, engine, burn = (bool(v) for v in vehicle)
 
     def pick(array: NDArray[np.float64], *index: Any) -> Any:
         return array[(0, *index)] if array.shape[0] == 1 else array[(slice(None), *index)]
 
-    z = tuple(z0[:, j].copy() for j in range(6))
+    def stacked(values: Any) -> NDArray[np.float64]:
+        return np.stack(np.broadcast_arrays(*values))
+
+    z = tuple(z0[:, j].copy() for j in range(_STATES))
     zero = np.zeros(count)
     gust_u0 = pick(wind, 0, 0) if windy else zero
     gust_w0 = pick(wind, 0, 1) if windy else zero
     air = flow(z, gust_u0, gust_w0, windy)
-    elevator_base, thrust_base = base[:, 0], base[:, 1]
+    elevator_base, power_base = base[:, 0], base[:, 1]
     density = local_density(z[4])
-    y = np.stack(
-        np.broadcast_arrays(
-            *observe(
-                z,
-                air,
-                elevator_base + pick(commands, 0, 0, 0),
-                thrust_base + pick(commands, 0, 0, 1),
-                mass,
-                density[0],
-                p,
-            )
-        )
+    acting = applied(
+        z,
+        elevator_base + pick(commands, 0, 0, 0),
+        power_base + pick(commands, 0, 0, 1),
+        servo,
+        engine,
     )
+    y = stacked(observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p))
     highest, lowest = y.copy(), y.copy()  # (12, N)
     rows = np.flatnonzero(slot >= 0)
     if rows.size:
         histories[slot[rows], 0, :] = y[:, rows].T
-    before = np.stack(np.broadcast_arrays(*limit_margins(z, air, ground_m, min_airspeed_mps, p)))
+    before = stacked(limit_margins(z, air, ground_m, min_airspeed_mps, burn, p))
     code = np.zeros(count, dtype=np.int64)
     t_stop = np.full(count, grid[n])
     active = np.ones(count, dtype=bool)
@@ -437,13 +460,15 @@ def batch_loop_numpy(
                 break
             step = grid[k + 1] - grid[k]
             elevator = tuple(elevator_base + pick(commands, k, s, 0) for s in range(3))
-            thrust = tuple(thrust_base + pick(commands, k, s, 1) for s in range(3))
+            power = tuple(power_base + pick(commands, k, s, 1) for s in range(3))
             if windy:
                 gust_u = tuple(pick(wind, 2 * k + s, 0) for s in range(3))
                 gust_w = tuple(pick(wind, 2 * k + s, 1) for s in range(3))
             else:
                 gust_u = gust_w = (0.0, 0.0, 0.0)
-            z_new = rk4_step(z, step, elevator, thrust, gust_u, gust_w, windy, mass, density, p)[0]
+            z_new = rk4_step(
+                z, step, elevator, power, gust_u, gust_w, windy, (servo, engine, burn), density, p
+            )[0]
             finite = np.isfinite(sum(z_new))
             diverged = active & ~finite
             code[diverged], t_stop[diverged] = DIVERGED, grid[k]
@@ -451,18 +476,15 @@ def batch_loop_numpy(
             z = tuple(np.where(active, new, old) for new, old in zip(z_new, z, strict=True))
             density = local_density(z[4])
             air = flow(z, gust_u[2], gust_w[2], windy)
-            y = np.stack(
-                np.broadcast_arrays(*observe(z, air, elevator[2], thrust[2], mass, density[0], p))
-            )
+            acting = applied(z, elevator[2], power[2], servo, engine)
+            y = stacked(observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p))
             highest = np.where(active & (y > highest), y, highest)
             lowest = np.where(active & (y < lowest), y, lowest)
             if rows.size and (k + 1) % every == 0:
                 keep = rows[active[rows]]
                 histories[slot[keep], (k + 1) // every, :] = y[:, keep].T
-            margins = np.stack(
-                np.broadcast_arrays(*limit_margins(z, air, ground_m, min_airspeed_mps, p))
-            )
-            crossed = active & (margins <= 0.0)  # (4, N)
+            margins = stacked(limit_margins(z, air, ground_m, min_airspeed_mps, burn, p))
+            crossed = active & (margins <= 0.0)  # (5, N)
             t_cross = np.where(crossed, grid[k] + step * before / (before - margins), np.inf)
             first = np.argmin(t_cross, axis=0)
             stopping = crossed.any(axis=0)
@@ -488,6 +510,7 @@ def fly_path(
     min_airspeed_mps: float,
     *,
     compiled: bool,
+    vehicle: tuple[bool, bool, bool] = (False, False, False),
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int, int]:
     """Fly one aircraft with :func:`path_loop`, compiled by numba or as plain Python.
 
@@ -499,16 +522,18 @@ def fly_path(
         Gusts at the step ends and middles, shape ``(2 n + 1, 2)`` [m/s], or None.
     compiled
         Use the numba copy (:func:`gffsim._numba.compiled`).
+    vehicle
+        ``(servo, engine, burn_fuel)``: the subsystems flown.
 
     Returns
     -------
     tuple
-        States ``(m + 1, 6)`` and stages ``(m, 4, 6)`` of the m steps flown, m, and the bit
+        States ``(m + 1, 9)`` and stages ``(m, 4, 9)`` of the m steps flown, m, and the bit
         mask of the limits reached (-1 if the state stopped being finite).
     """
     steps = grid.size - 1
-    states = np.empty((steps + 1, 6))
-    stages = np.empty((steps, 4, 6))
+    states = np.empty((steps + 1, _STATES))
+    stages = np.empty((steps, 4, _STATES))
     windy = wind is not None
     wind_array = np.ascontiguousarray(wind) if wind is not None else np.empty((0, 2))
     arguments = (
@@ -519,6 +544,7 @@ def fly_path(
         np.ascontiguousarray(commands, dtype=float),
         wind_array,
         windy,
+        tuple(bool(v) for v in vehicle),
         float(ground_m),
         float(min_airspeed_mps),
         states,

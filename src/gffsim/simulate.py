@@ -57,6 +57,7 @@ from gffsim.dynamics.kernel import air_relative
 from gffsim.dynamics.longitudinal import INPUT_NAMES, STATE_NAMES, Input, State, kernel_row
 from gffsim.errors import InputError, NoSolutionError, shown
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
+from gffsim.integrator import SERVO_STEP_LAGS
 from gffsim.markdown import markdown_cell, markdown_table
 from gffsim.sensors import MAX_SENSOR_SAMPLES, measured_name
 from gffsim.trim import TrimResult
@@ -644,9 +645,7 @@ def simulate(
     )
     inner = switch_times[(switch_times > 0) & (switch_times < duration_s)]
     edges = np.concatenate(([0.0], inner, [duration_s]))
-    rigid = len(layout.names) == len(State)  # the compiled kernel flies the rigid aircraft
-    sampled = isinstance(elevator_signal, Sampled) or isinstance(power_signal, Sampled)
-    fixed_step = (not adaptive and rigid) or (sampled and method != "adaptive")
+    fixed_step = not adaptive
     steps_per_span = _fixed_steps(aircraft, setup, x0, edges) if fixed_step else None
     evaluations = _check_work(
         aircraft,
@@ -697,27 +696,18 @@ def simulate(
         events.append((f"fuel exhausted ({capacity:g} kg burned)", fuel_left))
 
     trajectory: Callable[[NDArray[np.float64]], NDArray[np.float64]]
-    if steps_per_span is not None and rigid:
+    if steps_per_span is not None:
         trajectory, stop_reason, stop_time = _integrate_compiled(
             aircraft,
+            layout,
             (u_base[Input.ELEVATOR], power_base),
             (elevator_signal, power_signal),
             _fixed_step_grid(edges, steps_per_span),
-            z0,
+            (x0, float(u_base[Input.ELEVATOR]), float(u_base[Input.THRUST])),
             wind,
             events,
             duration_s,
             (ground_altitude_m, min_airspeed_mps),
-        )
-    elif steps_per_span is not None:
-        grid = _fixed_step_grid(edges, steps_per_span)
-        trajectory, stop_reason, stop_time = _integrate_fixed_step(
-            lambda e, p: vehicle_rates(aircraft, setup, layout, wind, e, p),
-            commands,
-            grid,
-            z0,
-            events,
-            duration_s,
         )
     else:
         trajectory, stop_reason, stop_time = _integrate_adaptive(
@@ -835,13 +825,16 @@ def _integrate_adaptive(
 
 
 def _fixed_step_limit(aircraft: Aircraft, setup: FlightTestSetup, x0: NDArray[np.float64]) -> float:
-    """The longest fixed Runge-Kutta step of a run with a sampled input [s].
+    """The longest fixed Runge-Kutta step of a run (method ``"rk4"``) [s].
 
     At most :data:`SAMPLED_MAX_STEP_S` and a quarter of the fastest time constant (the servo,
     the spool or the airframe): classical RK4 is stable up to |lambda h| = 2.79, and at
     |lambda h| = 1/4 its error per step is (1/4)^5 / 120, about 1e-5 of that mode's change.
     With turbulence, at most half its sample spacing, so that every wiggle of the interpolated
-    gusts is resolved.
+    gusts is resolved. With the servo, at most 1/50 of its lag: its rate and position limits
+    are kinks in the equations, which a fixed step integrates to low order only where they
+    bind; at tau/50 a +-40 deg doublet that drives the GFF's servo into both limits stays within
+    6e-7 rad in alpha of the adaptive reference (4.7e-5 rad at tau/4).
     """
     limit = min(
         SAMPLED_MAX_STEP_S,
@@ -849,6 +842,9 @@ def _fixed_step_limit(aircraft: Aircraft, setup: FlightTestSetup, x0: NDArray[np
     )
     if setup.turbulence is not None:
         limit = min(limit, 0.5 / setup.turbulence_rate_hz)
+    servo = setup.subsystems(aircraft).actuator
+    if servo is not None:
+        limit = min(limit, SERVO_STEP_LAGS * servo.time_constant_s)
     return limit
 
 
@@ -916,81 +912,6 @@ class _FixedStepTrajectory:
         return out
 
 
-def _integrate_fixed_step(
-    rates_for: _RatesFactory,
-    commands: _Commands,
-    grid_s: NDArray[np.float64],
-    z0: NDArray[np.float64],
-    events: list[_Event],
-    duration_s: float,
-) -> tuple[_FixedStepTrajectory, str, float]:
-    """Classical RK4 on ``grid_s``, whose steps end on every input switch (module doc).
-
-    Every input is evaluated inside the step, never at its end: at the step's start for the
-    first stage, its middle for the second and third, and just before its end (the previous
-    float) for the fourth. A held input so keeps the step's value, and a linear one gives its
-    value at the stage time (to one rounding). The commands are evaluated once for the whole
-    grid, before the loop. A stop event is found on the continuous extension by Brent's method.
-
-    Returns the trajectory, the stop reason and the stop time [s].
-    """
-    starts, ends = grid_s[:-1], grid_s[1:]
-    steps = ends - starts
-    before_end = np.nextafter(ends, -np.inf)
-    stage_times = (starts, np.minimum(starts + 0.5 * steps, before_end), before_end)
-    stage_keys = [list(zip(*(c.tolist() for c in commands(t)), strict=True)) for t in stage_times]
-    count, width = steps.size, z0.size
-    states = np.empty((count + 1, width))
-    stages = np.empty((count, 4, width))
-    states[0] = z0
-    z = np.asarray(z0, dtype=float)
-    stop_reason, stop_time = COMPLETED, float(duration_s)
-    cache: dict[tuple[float, float], _Rates] = {}
-
-    def rates(key: tuple[float, float]) -> _Rates:
-        function = cache.get(key)
-        if function is None:
-            if len(cache) > 8:  # a linear input needs three per step
-                cache.clear()
-            function = cache[key] = rates_for(*key)
-        return function
-
-    keys_start, keys_middle, keys_end = stage_keys
-    last, fired = count, []
-    with np.errstate(all="ignore"):
-        for k in range(count):
-            t, h = float(starts[k]), float(steps[k])
-            half = 0.5 * h
-            # a held input gives the same key, so the same cached function, at all three times
-            f_start, f_middle, f_end = (
-                rates(keys_start[k]),
-                rates(keys_middle[k]),
-                rates(keys_end[k]),
-            )
-            k1 = f_start(t, z)
-            k2 = f_middle(t + half, z + half * k1)
-            k3 = f_middle(t + half, z + half * k2)
-            k4 = f_end(t + h, z + h * k3)
-            z = z + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
-            step_stages = stages[k]
-            step_stages[0], step_stages[1], step_stages[2], step_stages[3] = k1, k2, k3, k4
-            states[k + 1] = z
-            if not math.isfinite(float(z.sum())):
-                raise NoSolutionError(
-                    f"the simulation diverged near t = {t + h:.6g} s: a state became infinite "
-                    "or NaN (the model's figures are far outside a flying aircraft's)"
-                )
-            t_end = float(ends[k])
-            fired = [i for i, (_, g) in enumerate(events) if g(t_end, z) <= 0]
-            if fired:
-                last = k + 1
-                break
-    trajectory = _FixedStepTrajectory(grid_s[: last + 1], states[: last + 1], stages[:last])
-    if fired:
-        stop_reason, stop_time = _stop_within_last_step(trajectory, events, fired)
-    return trajectory, stop_reason, float(stop_time)
-
-
 def _stop_within_last_step(
     trajectory: _FixedStepTrajectory, events: list[_Event], fired: list[int]
 ) -> tuple[str, float]:
@@ -1011,21 +932,27 @@ def _stop_within_last_step(
 
 def _integrate_compiled(
     aircraft: Aircraft,
+    layout: VehicleLayout,
     base: tuple[float, float],
     signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
     grid_s: NDArray[np.float64],
-    z0: NDArray[np.float64],
+    start: tuple[NDArray[np.float64], float, float],
     wind: WindField | None,
     events: list[_Event],
     duration_s: float,
     limits: tuple[float, float],
 ) -> tuple[_FixedStepTrajectory, str, float]:
-    """Classical RK4 of the rigid aircraft in the compiled kernel (:func:`gffsim.integrator.
-    fly_path`), on ``grid_s``; the inputs at every stage time and the wind at every step end
-    and middle are evaluated once, before the loop. Numba compiles the kernel on the first run
-    on a machine and caches it; without numba the same loop runs in Python.
+    """Classical RK4 of the vehicle in the compiled kernel (:func:`gffsim.integrator.
+    fly_path`), on ``grid_s``, whose steps end on every input switch. The inputs at every
+    stage time (start, middle, just before the end) and the wind at every step end and middle
+    are evaluated once, before the loop. No step straddles a switch, so a held input is
+    integrated exactly as held; a linearly interpolated one is evaluated at each stage time.
+    Numba compiles the kernel on the first run on a machine and caches it; without numba the
+    same loop runs in Python.
 
-    Returns the trajectory, the stop reason and the stop time [s].
+    ``start`` is the rigid-body state, the elevator and the thrust at the start (the servo's
+    and spool's initial positions). Returns the trajectory in the layout's states, the stop
+    reason and the stop time [s].
     """
     from gffsim import _numba
     from gffsim.integrator import fly_path, stage_times
@@ -1040,16 +967,22 @@ def _integrate_compiled(
         times = np.empty(2 * steps + 1)
         times[0::2], times[1::2] = grid_s, 0.5 * (grid_s[:-1] + grid_s[1:])
         gusts = np.column_stack(wind(times))
+    x0, elevator0, thrust0 = start
+    vehicle = (layout.elevator is not None, layout.thrust is not None, layout.fuel is not None)
     states, stages, flown, fired = fly_path(
         np.array(kernel_row(aircraft), dtype=float),
-        z0,
+        np.concatenate((x0, [elevator0, thrust0, 0.0])),
         np.array(base, dtype=float),
         grid_s,
         commands,
         gusts,
         *limits,
         compiled=_numba.available(),
+        vehicle=vehicle,
     )
+    # the kernel's vehicle state keeps all nine; the layout only the subsystems flown
+    columns = [*range(len(State)), *(6 + j for j in range(3) if vehicle[j])]
+    states, stages = states[:, columns], stages[:, :, columns]
     if fired < 0:
         raise NoSolutionError(
             f"the simulation diverged near t = {grid_s[flown]:.6g} s: a state became infinite "
@@ -1058,8 +991,8 @@ def _integrate_compiled(
     trajectory = _FixedStepTrajectory(grid_s[: flown + 1], states, stages)
     if fired == 0:
         return trajectory, COMPLETED, float(duration_s)
-    # the kernel's limits are the events' first four, in the same order
-    reached = [j for j in range(4) if fired & (1 << j)]
+    # the kernel's limits are the events, in the same order (fuel last, when it burns)
+    reached = [j for j in range(len(events)) if fired & (1 << j)]
     return (trajectory, *_stop_within_last_step(trajectory, events, reached))
 
 

@@ -26,6 +26,7 @@ velocity, which gives eqs 9 and 10 exactly in still air and the air-relative for
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -41,13 +42,17 @@ __all__ = [
     "OUTPUT_UNITS",
     "PARAMETER_LAYOUT",
     "STOP_REASONS",
+    "VEHICLE_STATES",
     "air_relative",
+    "applied",
     "kernel_parameters",
     "limit_margins",
     "local_density",
     "observe",
+    "parameter_values",
     "rigid_rates",
     "rk4_step",
+    "vehicle_rates",
 ]
 
 # the kernel's parameter vector: Aircraft attribute (or property) of each entry
@@ -67,6 +72,18 @@ PARAMETER_LAYOUT: tuple[str, ...] = (
     "thrust_offset_z_m",
     "alpha_min_rad",
     "alpha_max_rad",
+    "elevator_min_rad",
+    "elevator_max_rad",
+    "thrust_idle_N",
+    "thrust_max_N",
+    "actuator.time_constant_s",
+    "actuator.rate_limit_radps",
+    "engine.spool_up_time_constant_s",
+    "engine.spool_down_time_constant_s",
+    "engine.thrust_rate_limit_Nps",
+    "engine.fuel_flow_idle_kgps",
+    "engine.fuel_flow_max_kgps",
+    "engine.fuel_capacity_kg",
 )
 (
     P_MASS,
@@ -84,7 +101,23 @@ PARAMETER_LAYOUT: tuple[str, ...] = (
     P_THRUST_Z,
     P_ALPHA_MIN,
     P_ALPHA_MAX,
+    P_ELEVATOR_MIN,
+    P_ELEVATOR_MAX,
+    P_THRUST_IDLE,
+    P_THRUST_MAX,
+    P_SERVO_TAU,
+    P_SERVO_RATE,
+    P_SPOOL_UP,
+    P_SPOOL_DOWN,
+    P_SPOOL_RATE,
+    P_FUEL_IDLE,
+    P_FUEL_MAX,
+    P_FUEL_CAPACITY,
 ) = range(len(PARAMETER_LAYOUT))
+VEHICLE_STATES = 9
+"""The vehicle state: the six rigid-body states, the servo's elevator position [rad], the
+spool's thrust [N] and the fuel burned [kg]. Without a servo, an engine or fuel burn, those
+three have zero rate and the commands act directly."""
 
 OUTPUT_NAMES: tuple[str, ...] = (
     "airspeed_mps",
@@ -122,6 +155,7 @@ STOP_REASONS: tuple[str, ...] = (
     "alpha above the model's validity range",
     "alpha below the model's validity range",
     "airspeed collapsed",
+    "fuel exhausted",
 )
 """Stop codes of the integrator: index 0 is a completed run, 1-4 the limits of
 :func:`limit_margins` in its order."""
@@ -143,12 +177,39 @@ def kernel_parameters(aircraft: Aircraft) -> NDArray[np.float64]:
     numpy.ndarray
         One row per aircraft in :data:`PARAMETER_LAYOUT` order, SI units and radians.
     """
-    columns = []
-    for name in PARAMETER_LAYOUT:
-        source = aircraft.aero if hasattr(aircraft.aero, name) else aircraft
-        columns.append(np.atleast_1d(np.asarray(getattr(source, name), dtype=float)))
+    columns = [
+        np.atleast_1d(np.asarray(value, dtype=float)) for value in parameter_values(aircraft)
+    ]
     count = max(c.size for c in columns)
     return np.column_stack([np.broadcast_to(c, (count,)) for c in columns])
+
+
+def parameter_values(aircraft: Aircraft) -> list[Any]:
+    """The values of :data:`PARAMETER_LAYOUT` for an aircraft (floats or arrays).
+
+    The servo's and engine's figures are NaN for an aircraft without them (never read then).
+
+    Parameters
+    ----------
+    aircraft
+        One aircraft or a stacked batch.
+
+    Returns
+    -------
+    list
+        One value per entry of the layout, SI units and radians.
+    """
+    values = []
+    for name in PARAMETER_LAYOUT:
+        owner, _, field = name.rpartition(".")
+        if owner:
+            part = getattr(aircraft, owner)
+            values.append(math.nan if part is None else getattr(part, field))
+        elif hasattr(aircraft.aero, name):
+            values.append(getattr(aircraft.aero, name))
+        else:
+            values.append(getattr(aircraft, name))
+    return values
 
 
 def air_relative(airspeed_mps: Any, alpha_rad: Any, gust_u_mps: Any, gust_w_mps: Any) -> Any:
@@ -290,7 +351,9 @@ def observe(
     )
 
 
-def limit_margins(z: Any, air: Any, ground_m: Any, min_airspeed_mps: Any, p: Any) -> Any:
+def limit_margins(
+    z: Any, air: Any, ground_m: Any, min_airspeed_mps: Any, burn_fuel: bool, p: Any
+) -> Any:
     """Distance to each stop limit, positive while the flight may go on (order of STOP_REASONS).
 
     Ground contact (altitude), alpha above and below the model's validity range and the
@@ -307,6 +370,8 @@ def limit_margins(z: Any, air: Any, ground_m: Any, min_airspeed_mps: Any, p: Any
         Ground altitude [m].
     min_airspeed_mps
         Airspeed floor [m/s].
+    burn_fuel
+        True when fuel burns (the fifth margin is then the fuel left; else it is 1).
     p
         Parameters in :data:`PARAMETER_LAYOUT`.
 
@@ -314,13 +379,17 @@ def limit_margins(z: Any, air: Any, ground_m: Any, min_airspeed_mps: Any, p: Any
     -------
     tuple
         Altitude above the ground [m], alpha below its maximum and above its minimum [rad],
-        airspeed above the floor [m/s].
+        airspeed above the floor [m/s], fuel left [kg].
     """
+    fuel_left = 1.0
+    if burn_fuel:
+        fuel_left = p[P_FUEL_CAPACITY] - z[8]
     return (
         z[4] - ground_m + GROUND_TOLERANCE_M,
         p[P_ALPHA_MAX] + ALPHA_TOLERANCE_RAD - air[1],
         air[1] - (p[P_ALPHA_MIN] - ALPHA_TOLERANCE_RAD),
         air[0] - min_airspeed_mps,
+        fuel_left,
     )
 
 
@@ -332,7 +401,7 @@ def flow(z: Any, gust_u_mps: Any, gust_w_mps: Any, windy: bool) -> Any:
 
 
 def _shifted(z: Any, scale: Any, k: Any) -> Any:
-    """z + scale * k, element by element, for six-element tuples."""
+    """z + scale * k, element by element, for nine-element tuples."""
     return (
         z[0] + scale * k[0],
         z[1] + scale * k[1],
@@ -340,6 +409,104 @@ def _shifted(z: Any, scale: Any, k: Any) -> Any:
         z[3] + scale * k[3],
         z[4] + scale * k[4],
         z[5] + scale * k[5],
+        z[6] + scale * k[6],
+        z[7] + scale * k[7],
+        z[8] + scale * k[8],
+    )
+
+
+def applied(z: Any, elevator_command: Any, power_command: Any, servo: bool, engine: bool) -> Any:
+    """Elevator [rad] and thrust [N] acting on the airframe: the servo's position and the
+    spool's thrust when they are flown, else the commands themselves.
+
+    Parameters
+    ----------
+    z
+        Vehicle state (:data:`VEHICLE_STATES` entries).
+    elevator_command
+        Elevator command [rad].
+    power_command
+        Thrust [N] without an engine, throttle [-] with one.
+    servo, engine
+        Which subsystems are flown.
+
+    Returns
+    -------
+    tuple
+        Elevator [rad], thrust [N].
+    """
+    elevator = z[6] if servo else elevator_command
+    thrust = z[7] if engine else power_command
+    return elevator, thrust
+
+
+def vehicle_rates(
+    z: Any,
+    air: Any,
+    elevator_command: Any,
+    power_command: Any,
+    density_kgpm3: Any,
+    servo: bool,
+    engine: bool,
+    burn_fuel: bool,
+    p: Any,
+) -> Any:
+    """Derivatives of the vehicle state: the rigid body, the servo, the spool and the fuel.
+
+    The servo is a first-order lag to the command clipped to the elevator limits, its rate
+    clipped to the rate limit; the spool a first-order lag (spool-up or spool-down time
+    constant by the sign of the error) to T_idle + clip(throttle, 0, 1) (T_max - T_idle), its
+    rate clipped; fuel flows linearly in thrust between the idle and maximum figures, and the
+    mass falls by the fuel burned.
+
+    Parameters
+    ----------
+    z
+        Vehicle state (:data:`VEHICLE_STATES` entries).
+    air
+        Air-relative flow from :func:`flow`.
+    elevator_command, power_command
+        Elevator command [rad]; thrust [N], or throttle [-] with an engine.
+    density_kgpm3
+        Air density at the altitude [kg/m^3].
+    servo, engine, burn_fuel
+        Which subsystems are flown.
+    p
+        Parameters in :data:`PARAMETER_LAYOUT`.
+
+    Returns
+    -------
+    tuple
+        Nine derivatives: the six of :func:`rigid_rates`, then [rad/s], [N/s], [kg/s].
+    """
+    elevator, thrust = applied(z, elevator_command, power_command, servo, engine)
+    rigid = rigid_rates(z, air, elevator, thrust, p[P_MASS] - z[8], density_kgpm3, p)
+    servo_rate = 0.0 * z[6]
+    if servo:
+        target = np.minimum(np.maximum(elevator_command, p[P_ELEVATOR_MIN]), p[P_ELEVATOR_MAX])
+        lag = (target - z[6]) / p[P_SERVO_TAU]
+        servo_rate = np.minimum(np.maximum(lag, -p[P_SERVO_RATE]), p[P_SERVO_RATE])
+    spool_rate = 0.0 * z[7]
+    fuel_rate = 0.0 * z[8]
+    if engine:
+        throttle = np.minimum(np.maximum(power_command, 0.0), 1.0)
+        error = p[P_THRUST_IDLE] + throttle * (p[P_THRUST_MAX] - p[P_THRUST_IDLE]) - z[7]
+        rising = error >= 0.0
+        tau = rising * p[P_SPOOL_UP] + (rising == 0) * p[P_SPOOL_DOWN]
+        spool_rate = np.minimum(np.maximum(error / tau, -p[P_SPOOL_RATE]), p[P_SPOOL_RATE])
+        if burn_fuel:
+            fraction = (z[7] - p[P_THRUST_IDLE]) / (p[P_THRUST_MAX] - p[P_THRUST_IDLE])
+            fuel_rate = p[P_FUEL_IDLE] + fraction * (p[P_FUEL_MAX] - p[P_FUEL_IDLE])
+    return (
+        rigid[0],
+        rigid[1],
+        rigid[2],
+        rigid[3],
+        rigid[4],
+        rigid[5],
+        servo_rate,
+        spool_rate,
+        fuel_rate,
     )
 
 
@@ -347,31 +514,31 @@ def rk4_step(
     z: Any,
     step_s: Any,
     elevator: Any,
-    thrust: Any,
+    power: Any,
     gust_u: Any,
     gust_w: Any,
     windy: bool,
-    mass_kg: Any,
+    vehicle: Any,
     density: Any,
     p: Any,
 ) -> Any:
-    """One classical fourth-order Runge-Kutta step of the rigid aircraft.
+    """One classical fourth-order Runge-Kutta step of the vehicle.
 
     Parameters
     ----------
     z
-        State at the step's start (see the module documentation).
+        Vehicle state at the step's start (:data:`VEHICLE_STATES` entries).
     step_s
         Step length h [s].
-    elevator, thrust
-        Elevator [rad] and thrust [N] at the step's start, middle, and just before its end
-        (three equal values for a held input).
+    elevator, power
+        Elevator command [rad] and thrust [N] (or throttle [-] with an engine) at the step's
+        start, middle, and just before its end (three equal values for a held input).
     gust_u, gust_w
         Air-mass velocity along body x and z [m/s] at the step's start, middle and end.
     windy
         False for still air (the gusts are then not read).
-    mass_kg
-        Mass [kg].
+    vehicle
+        ``(servo, engine, burn_fuel)``: which subsystems are flown.
     density
         ``gffsim.atmosphere._density_expansion`` at the step's start altitude: the density
         [kg/m^3] and the derivatives of its logarithm [1/m, 1/m^2], from which each stage's
@@ -384,43 +551,50 @@ def rk4_step(
     tuple
         The new state and the four stage derivatives ``(z_new, k1, k2, k3, k4)``.
     """
+    servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
     half = 0.5 * step_s
     rho, first, second = density[0], density[1], density[2]
     curve = 0.5 * (first * first + second)
-    k1 = rigid_rates(
-        z, flow(z, gust_u[0], gust_w[0], windy), elevator[0], thrust[0], mass_kg, rho, p
+    k1 = vehicle_rates(
+        z, flow(z, gust_u[0], gust_w[0], windy), elevator[0], power[0], rho, servo, engine, burn, p
     )
     z2 = _shifted(z, half, k1)
     rise = z2[4] - z[4]
-    k2 = rigid_rates(
+    k2 = vehicle_rates(
         z2,
         flow(z2, gust_u[1], gust_w[1], windy),
         elevator[1],
-        thrust[1],
-        mass_kg,
+        power[1],
         rho * (1.0 + rise * (first + curve * rise)),
+        servo,
+        engine,
+        burn,
         p,
     )
     z3 = _shifted(z, half, k2)
     rise = z3[4] - z[4]
-    k3 = rigid_rates(
+    k3 = vehicle_rates(
         z3,
         flow(z3, gust_u[1], gust_w[1], windy),
         elevator[1],
-        thrust[1],
-        mass_kg,
+        power[1],
         rho * (1.0 + rise * (first + curve * rise)),
+        servo,
+        engine,
+        burn,
         p,
     )
     z4 = _shifted(z, step_s, k3)
     rise = z4[4] - z[4]
-    k4 = rigid_rates(
+    k4 = vehicle_rates(
         z4,
         flow(z4, gust_u[2], gust_w[2], windy),
         elevator[2],
-        thrust[2],
-        mass_kg,
+        power[2],
         rho * (1.0 + rise * (first + curve * rise)),
+        servo,
+        engine,
+        burn,
         p,
     )
     sixth = step_s / 6.0
@@ -431,6 +605,9 @@ def rk4_step(
         z[3] + sixth * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
         z[4] + sixth * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
         z[5] + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]),
+        z[6] + sixth * (k1[6] + 2.0 * (k2[6] + k3[6]) + k4[6]),
+        z[7] + sixth * (k1[7] + 2.0 * (k2[7] + k3[7]) + k4[7]),
+        z[8] + sixth * (k1[8] + 2.0 * (k2[8] + k3[8]) + k4[8]),
     )
     return z_new, k1, k2, k3, k4
 

@@ -13,21 +13,20 @@ Control and Simulation*, 3rd ed., eq 2.5-5 reduced to the vertical plane).
 
 from __future__ import annotations
 
-from dataclasses import fields
 from enum import IntEnum
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gffsim.aircraft.model import AeroDerivatives, Aircraft
+from gffsim.aircraft.model import Aircraft
 from gffsim.atmosphere import _density
 from gffsim.dynamics.kernel import (
     OUTPUT_NAMES,
     P_MASS,
-    PARAMETER_LAYOUT,
     flow,
     observe,
+    parameter_values,
     rigid_rates,
 )
 
@@ -44,8 +43,6 @@ __all__ = [
     "normal_load_factor",
     "observations",
 ]
-
-_AERO_NAMES = frozenset(f.name for f in fields(AeroDerivatives))
 
 
 class State(IntEnum):
@@ -256,11 +253,7 @@ def kernel_row(aircraft: Aircraft) -> tuple[Any, ...]:
     tuple
         The values of :data:`gffsim.dynamics.kernel.PARAMETER_LAYOUT`, in order.
     """
-    aero = aircraft.aero
-    return tuple(
-        _numeric(getattr(aero, name) if name in _AERO_NAMES else getattr(aircraft, name))
-        for name in PARAMETER_LAYOUT
-    )
+    return tuple(_numeric(value) for value in parameter_values(aircraft))
 
 
 def _numeric(value: Any) -> Any:
