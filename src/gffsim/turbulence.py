@@ -260,7 +260,7 @@ def _scaled_noise(
         noise[1, :, rows] *= l_00
 
     first_u, first_w = _noise_factors(np.array(np.inf), np.array(np.inf))
-    scale(slice(0, 1), 0.0 * first_u, *(0.0 * e for e in _cholesky_entries(first_w)))
+    scale(slice(0, 1), first_u, *_cholesky_entries(first_w))
     if noise.shape[2] > 1 and l_u is not None and l_w is not None:
         scale(slice(1, None), l_u, *l_w)
 
