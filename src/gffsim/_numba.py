@@ -27,6 +27,9 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.atmosphere", "_temperature_pressure", False),
     ("gffsim.atmosphere", "_density", False),
     ("gffsim.atmosphere", "_density_expansion", False),
+    ("gffsim.actuators", "servo_rate", False),
+    ("gffsim.propulsion", "spool_rate", False),
+    ("gffsim.propulsion", "fuel_flow", False),
     ("gffsim.dynamics.kernel", "air_relative", False),
     ("gffsim.dynamics.kernel", "still_air", False),
     ("gffsim.dynamics.kernel", "flow", False),
@@ -79,10 +82,12 @@ def compiled() -> types.SimpleNamespace:
     """
     import numba
 
-    from gffsim import atmosphere, integrator
+    from gffsim import actuators, atmosphere, integrator, propulsion
     from gffsim.dynamics import kernel
 
     modules = {
+        "gffsim.actuators": actuators,
+        "gffsim.propulsion": propulsion,
         "gffsim.atmosphere": atmosphere,
         "gffsim.dynamics.kernel": kernel,
         "gffsim.integrator": integrator,

@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gffsim.errors import InputError
 
-__all__ = ["Actuator"]
+__all__ = ["Actuator", "servo_rate"]
 
 
 @dataclass(frozen=True)
@@ -67,7 +68,52 @@ class Actuator:
         min_rad, max_rad
             The aircraft's elevator limits [rad].
         """
-        # clip the command to the limits, then the rate (np.clip is slow on scalars)
-        target = np.minimum(np.maximum(command_rad, min_rad), max_rad)
-        lag = (target - np.asarray(position_rad, dtype=float)) / self.time_constant_s
-        return np.minimum(np.maximum(lag, -self.rate_limit_radps), self.rate_limit_radps)
+        return np.asarray(
+            servo_rate(
+                np.asarray(position_rad, dtype=float),
+                command_rad,
+                min_rad,
+                max_rad,
+                self.time_constant_s,
+                self.rate_limit_radps,
+            ),
+            dtype=float,
+        )
+
+
+def servo_rate(
+    position_rad: Any,
+    command_rad: Any,
+    min_rad: Any,
+    max_rad: Any,
+    time_constant_s: Any,
+    rate_limit_radps: Any,
+) -> Any:
+    """Rate of a rate-limited first-order servo [rad/s], for floats or arrays.
+
+    d(delta)/dt = clip((clip(command, min, max) - delta) / tau, -rate limit, +rate limit).
+    The one formula of the servo: :meth:`Actuator.rate_radps` and the compiled kernel
+    (:func:`gffsim.dynamics.kernel.vehicle_rates`) both evaluate it.
+
+    Parameters
+    ----------
+    position_rad
+        Surface position [rad].
+    command_rad
+        Commanded position [rad].
+    min_rad, max_rad
+        Position limits [rad].
+    time_constant_s
+        Lag tau [s].
+    rate_limit_radps
+        Largest |d(delta)/dt| [rad/s].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The surface rate [rad/s].
+    """
+    # clip the command to the limits, then the rate (np.clip is slow on scalars)
+    target = np.minimum(np.maximum(command_rad, min_rad), max_rad)
+    lag = (target - position_rad) / time_constant_s
+    return np.minimum(np.maximum(lag, -rate_limit_radps), rate_limit_radps)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -143,11 +144,18 @@ class Engine:
         thrust_idle_N, thrust_max_N
             The aircraft's idle and maximum thrust [N].
         """
-        command = self.thrust_command_N(throttle, thrust_idle_N, thrust_max_N)
-        error = command - np.asarray(thrust_N, dtype=float)
-        tau = np.where(error >= 0, self.spool_up_time_constant_s, self.spool_down_time_constant_s)
-        limit = self.thrust_rate_limit_Nps
-        return np.minimum(np.maximum(error / tau, -limit), limit)
+        return np.asarray(
+            spool_rate(
+                np.asarray(thrust_N, dtype=float),
+                np.asarray(throttle, dtype=float),
+                thrust_idle_N,
+                thrust_max_N,
+                self.spool_up_time_constant_s,
+                self.spool_down_time_constant_s,
+                self.thrust_rate_limit_Nps,
+            ),
+            dtype=float,
+        )
 
     def fuel_flow_kgps(
         self, thrust_N: ArrayLike, thrust_idle_N: ArrayLike, thrust_max_N: ArrayLike
@@ -161,12 +169,81 @@ class Engine:
         thrust_idle_N, thrust_max_N
             The aircraft's idle and maximum thrust [N].
         """
-        idle = np.asarray(thrust_idle_N, dtype=float)
-        fraction = (np.asarray(thrust_N, dtype=float) - idle) / (
-            np.asarray(thrust_max_N, dtype=float) - idle
-        )
         return np.asarray(
-            self.fuel_flow_idle_kgps
-            + fraction * (self.fuel_flow_max_kgps - self.fuel_flow_idle_kgps),
+            fuel_flow(
+                np.asarray(thrust_N, dtype=float),
+                np.asarray(thrust_idle_N, dtype=float),
+                np.asarray(thrust_max_N, dtype=float),
+                self.fuel_flow_idle_kgps,
+                self.fuel_flow_max_kgps,
+            ),
             dtype=float,
         )
+
+
+def spool_rate(
+    thrust_N: Any,
+    throttle: Any,
+    thrust_idle_N: Any,
+    thrust_max_N: Any,
+    spool_up_s: Any,
+    spool_down_s: Any,
+    rate_limit_Nps: Any,
+) -> Any:
+    """Spool dynamics dT/dt [N/s] for floats or arrays: the one formula of the spool.
+
+    A first-order lag to T_cmd = T_idle + clip(throttle, 0, 1) (T_max - T_idle), with the
+    spool-up time constant while the thrust rises and the spool-down one while it falls,
+    clipped to the rate limit. :meth:`Engine.thrust_rate_Nps` and the compiled kernel
+    (:func:`gffsim.dynamics.kernel.vehicle_rates`) both evaluate it.
+
+    Parameters
+    ----------
+    thrust_N
+        Current thrust [N].
+    throttle
+        Throttle command [-].
+    thrust_idle_N, thrust_max_N
+        Idle and maximum thrust [N].
+    spool_up_s, spool_down_s
+        Spool time constants [s].
+    rate_limit_Nps
+        Largest |dT/dt| [N/s].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        dT/dt [N/s].
+    """
+    clipped = np.minimum(np.maximum(throttle, 0.0), 1.0)  # np.clip is slow on scalars
+    error = thrust_idle_N + clipped * (thrust_max_N - thrust_idle_N) - thrust_N
+    rising = error >= 0.0
+    tau = rising * spool_up_s + (rising == 0) * spool_down_s
+    return np.minimum(np.maximum(error / tau, -rate_limit_Nps), rate_limit_Nps)
+
+
+def fuel_flow(
+    thrust_N: Any,
+    thrust_idle_N: Any,
+    thrust_max_N: Any,
+    flow_idle_kgps: Any,
+    flow_max_kgps: Any,
+) -> Any:
+    """Fuel flow [kg/s], linear in thrust between idle and maximum, for floats or arrays.
+
+    Parameters
+    ----------
+    thrust_N
+        Thrust [N].
+    thrust_idle_N, thrust_max_N
+        Idle and maximum thrust [N].
+    flow_idle_kgps, flow_max_kgps
+        Fuel flow at idle and at maximum thrust [kg/s].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Fuel flow [kg/s].
+    """
+    fraction = (thrust_N - thrust_idle_N) / (thrust_max_N - thrust_idle_N)
+    return flow_idle_kgps + fraction * (flow_max_kgps - flow_idle_kgps)

@@ -32,7 +32,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from gffsim.actuators import servo_rate
 from gffsim.atmosphere import GRAVITY_MPS2, _density_expansion
+from gffsim.propulsion import fuel_flow, spool_rate
 
 if TYPE_CHECKING:
     from gffsim.aircraft.model import Aircraft
@@ -481,22 +483,32 @@ def vehicle_rates(
     """
     elevator, thrust = applied(z, elevator_command, power_command, servo, engine)
     rigid = rigid_rates(z, air, elevator, thrust, p[P_MASS] - z[8], density_kgpm3, p)
-    servo_rate = 0.0 * z[6]
+    surface_rate = 0.0 * z[6]
     if servo:
-        target = np.minimum(np.maximum(elevator_command, p[P_ELEVATOR_MIN]), p[P_ELEVATOR_MAX])
-        lag = (target - z[6]) / p[P_SERVO_TAU]
-        servo_rate = np.minimum(np.maximum(lag, -p[P_SERVO_RATE]), p[P_SERVO_RATE])
-    spool_rate = 0.0 * z[7]
+        surface_rate = servo_rate(
+            z[6],
+            elevator_command,
+            p[P_ELEVATOR_MIN],
+            p[P_ELEVATOR_MAX],
+            p[P_SERVO_TAU],
+            p[P_SERVO_RATE],
+        )
+    thrust_rate = 0.0 * z[7]
     fuel_rate = 0.0 * z[8]
     if engine:
-        throttle = np.minimum(np.maximum(power_command, 0.0), 1.0)
-        error = p[P_THRUST_IDLE] + throttle * (p[P_THRUST_MAX] - p[P_THRUST_IDLE]) - z[7]
-        rising = error >= 0.0
-        tau = rising * p[P_SPOOL_UP] + (rising == 0) * p[P_SPOOL_DOWN]
-        spool_rate = np.minimum(np.maximum(error / tau, -p[P_SPOOL_RATE]), p[P_SPOOL_RATE])
+        thrust_rate = spool_rate(
+            z[7],
+            power_command,
+            p[P_THRUST_IDLE],
+            p[P_THRUST_MAX],
+            p[P_SPOOL_UP],
+            p[P_SPOOL_DOWN],
+            p[P_SPOOL_RATE],
+        )
         if burn_fuel:
-            fraction = (z[7] - p[P_THRUST_IDLE]) / (p[P_THRUST_MAX] - p[P_THRUST_IDLE])
-            fuel_rate = p[P_FUEL_IDLE] + fraction * (p[P_FUEL_MAX] - p[P_FUEL_IDLE])
+            fuel_rate = fuel_flow(
+                z[7], p[P_THRUST_IDLE], p[P_THRUST_MAX], p[P_FUEL_IDLE], p[P_FUEL_MAX]
+            )
     return (
         rigid[0],
         rigid[1],
@@ -504,8 +516,8 @@ def vehicle_rates(
         rigid[3],
         rigid[4],
         rigid[5],
-        servo_rate,
-        spool_rate,
+        surface_rate,
+        thrust_rate,
         fuel_rate,
     )
 
