@@ -20,9 +20,8 @@ from gffsim.actuators import Actuator
 from gffsim.aircraft.model import Aircraft
 from gffsim.dynamics.longitudinal import (
     STATE_NAMES,
-    State,
     longitudinal_derivatives,
-    normal_load_factor,
+    observations,
 )
 from gffsim.errors import InputError, shown
 from gffsim.propulsion import Engine
@@ -384,9 +383,9 @@ def vehicle_signals(
     u = np.column_stack((elevator, thrust))
     signals = {name: rigid[:, i] for i, name in enumerate(STATE_NAMES)}
     signals["elevator_rad"], signals["thrust_N"] = elevator, thrust
-    signals["nz_g"] = normal_load_factor(
-        rigid, u, aircraft, gust_u_mps=gust_u, gust_w_mps=gust_w, mass_kg=mass
-    )
+    # the observation model y = h(x, u, theta): the air-relative flow computed once, there
+    outputs = observations(rigid, u, aircraft, gust_u_mps=gust_u, gust_w_mps=gust_w, mass_kg=mass)
+    signals["nz_g"] = outputs["nz_g"]
     if layout.elevator is not None:
         signals["elevator_cmd_rad"] = np.asarray(elevator_command_rad, dtype=float)
     if layout.thrust is not None:
@@ -395,10 +394,7 @@ def vehicle_signals(
         signals["fuel_burned_kg"] = z[:, layout.fuel]
         signals["mass_kg"] = mass
     if gust_u is not None and gust_w is not None:
-        speed, alpha = rigid[:, State.AIRSPEED], rigid[:, State.ALPHA]
-        u_air = speed * np.cos(alpha) - gust_u
-        w_air = speed * np.sin(alpha) - gust_w
         signals["gust_u_mps"], signals["gust_w_mps"] = gust_u, gust_w
-        signals["air_airspeed_mps"] = np.hypot(u_air, w_air)
-        signals["air_alpha_rad"] = np.arctan2(w_air, u_air)
+        signals["air_airspeed_mps"] = outputs["air_airspeed_mps"]
+        signals["air_alpha_rad"] = outputs["air_alpha_rad"]
     return signals
