@@ -1,19 +1,26 @@
-"""Time simulation of the longitudinal equations, restarted at every input breakpoint.
+"""Time simulation of the longitudinal equations: fixed-step RK4 compiled, or adaptive DOP853.
 
-Each span between input switch times is integrated by :func:`scipy.integrate.solve_ivp`
-(DOP853, adaptive) with the inputs constant across it, so no step ever straddles a
-discontinuity. Output samples are read from the integrator's dense output on a fixed grid
-``k / rate_hz``; the integration itself does not depend on the sample rate.
+Two methods (``method=``):
 
-A sampled input (:class:`~gffsim.inputs.Sampled`, e.g. a logged elevator at 100 Hz) has a
-switch at every sample, and restarting an adaptive integrator there costs its start-up at each
-one. Such a run is integrated instead by the classical fourth-order Runge-Kutta method with a
-fixed step that ends on every sample time (and on every switch of the other inputs), at most
-:data:`SAMPLED_MAX_STEP_S` long and a quarter of the run's fastest time constant. No step
-straddles a sample, so a zero-order hold is integrated exactly as held; a linearly
-interpolated input is evaluated at each stage time. Output between step ends comes from the
-method's third-order continuous extension (Hairer, Norsett & Wanner, *Solving Ordinary
-Differential Equations I*, 2nd ed., section II.6).
+- ``"rk4"``, the default: the classical fourth-order Runge-Kutta method in the compiled kernel
+  (:mod:`gffsim.integrator`, numba; the same loop in plain Python without it), over the whole
+  vehicle (rigid body, servo, engine spool, fuel). The steps are at most
+  :data:`SAMPLED_MAX_STEP_S` (10 ms) and a quarter of the run's fastest time constant, at
+  most 1/50 of the servo's lag when it is flown, at most half the turbulence sample spacing,
+  and they end on every input switch and every sample of a sampled input
+  (:class:`~gffsim.inputs.Sampled`). No step straddles a switch, so a held input is
+  integrated exactly as held; a linearly interpolated input is evaluated at each stage time.
+  The inputs at every stage time and the wind at every step end and middle are evaluated
+  once, before the loop. Output between step ends comes from the method's third-order
+  continuous extension (Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations
+  I*, 2nd ed., section II.6). On the GFF's 20 s doublet alpha stays within 7e-10 rad of a
+  converged reference, and the run takes about a millisecond.
+- ``"adaptive"`` (or tolerances given): :func:`scipy.integrate.solve_ivp` (DOP853) over each
+  span between input switch times with the inputs constant across it, restarted at each
+  switch; the reference the fixed-step method is tested against.
+
+Output samples are read on a fixed grid ``k / rate_hz``; the integration itself does not
+depend on the sample rate.
 
 Stop events end a run early (ground contact, alpha leaving the model's validity range, airspeed
 collapsing), and the result records which fired and when (:attr:`SimulationResult.stopped_early`,
@@ -29,12 +36,13 @@ an :class:`~gffsim.errors.InputError` naming the argument and the limit:
   :data:`gffsim.turbulence.MAX_TURBULENCE_SAMPLES` (5 x 10^6) on the turbulence grid;
 - at most :data:`MAX_MEMORY_BYTES` (2 GiB) of estimated peak memory for the output, the sensors,
   the turbulence and the integrator's dense output;
-- at most :data:`MAX_RHS_EVALUATIONS` estimated evaluations of the equations of motion (about 2 to
-  5 minutes of computing). The estimate counts about 15 per simulated second in still air, 60 per
-  turbulence sample (turbulence is rough: the integrator steps about twice per sample), and
-  2.5 per fastest time constant of the servo or the spool (an explicit integrator is stable only
-  for steps shorter than a few time constants). A run that passes the estimate but still needs
-  twice as many evaluations is stopped with a :class:`~gffsim.errors.NoSolutionError`.
+- at most :data:`MAX_RHS_EVALUATIONS` estimated evaluations of the equations of motion: four
+  per fixed step (1.25 x 10^6 steps); for the adaptive method (about 2 to 5 minutes of
+  computing) about 15 per simulated second in still air, 60 per turbulence sample (turbulence
+  is rough: the integrator steps about twice per sample), and 2.5 per fastest time constant of
+  the servo or the spool (an explicit integrator is stable only for steps shorter than a few
+  time constants). An adaptive run that passes the estimate but still needs twice as many
+  evaluations is stopped with a :class:`~gffsim.errors.NoSolutionError`.
 """
 
 from __future__ import annotations
