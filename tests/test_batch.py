@@ -13,6 +13,7 @@ import pytest
 import gffsim.batch as batch_module
 from gffsim import _numba
 from gffsim.aircraft.files import load_aircraft
+from gffsim.aircraft.model import stack_aircraft
 from gffsim.batch import OUTPUT_NAMES, simulate_batch
 from gffsim.errors import InputError
 from gffsim.inputs import Sampled, doublet, step
@@ -225,3 +226,21 @@ def test_subsystems_the_aircraft_lacks_are_refused(gff):
         simulate_batch(bare, t, 1.0, engine=True)
     with pytest.raises(InputError, match="burn_fuel needs engine=True"):
         simulate_batch(gff, t, 1.0, burn_fuel=True)
+
+
+def test_the_adaptive_option_agrees_with_the_compiled_batch(dispersed):
+    aircraft, trims = dispersed
+    kwargs = {"elevator": DOUBLET, "histories": 2}
+    compiled = simulate_batch(aircraft[:3], trims[:3], 8.0, **kwargs)
+    adaptive = simulate_batch(aircraft[:3], trims[:3], 8.0, method="adaptive", **kwargs)
+    np.testing.assert_allclose(adaptive.history_time_s, compiled.history_time_s, atol=1e-12)
+    assert np.abs(adaptive.histories - compiled.histories)[:, :, 1].max() < 1e-6  # alpha
+    for name in ("alpha_rad_max", "nz_g_max", "altitude_m_min"):
+        np.testing.assert_allclose(adaptive.reductions[name], compiled.reductions[name], atol=1e-5)
+    # a stacked batch is flown row by row the same way
+    stacked = simulate_batch(
+        stack_aircraft(aircraft[:3]), trims[:3], 8.0, method="adaptive", **kwargs
+    )
+    np.testing.assert_array_equal(
+        stacked.reductions["alpha_rad_max"], adaptive.reductions["alpha_rad_max"]
+    )

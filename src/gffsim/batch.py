@@ -15,6 +15,7 @@ manoeuvre, as in :func:`gffsim.simulate.simulate` for a sampled input. At 10 ms 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -237,6 +238,7 @@ def simulate_batch(
     histories: int | Sequence[int] = 0,
     history_every: int = 1,
     backend: str = "auto",
+    method: str = "rk4",
     min_airspeed_mps: float = 5.0,
     ground_altitude_m: float = 0.0,
 ) -> BatchResult:
@@ -282,6 +284,10 @@ def simulate_batch(
         Keep every k-th grid point in the histories, 1 or more.
     backend
         ``"numba"``, ``"numpy"``, or ``"auto"`` (numba when installed).
+    method
+        ``"rk4"`` (the compiled kernel), or ``"adaptive"``: each aircraft in turn by
+        :func:`gffsim.simulate.simulate` with DOP853 at rtol 1e-12, sampled every ``step_s``
+        (a slow reference; still air only).
     min_airspeed_mps
         Airspeed below which a flight stops [m/s].
     ground_altitude_m
@@ -310,6 +316,10 @@ def simulate_batch(
     if not math.isfinite(ground_altitude_m):
         raise InputError(f"ground_altitude_m = {ground_altitude_m:g} must be finite")
     chosen = _backend(backend)
+    if method not in ("rk4", "adaptive"):
+        raise InputError(f"method = {method!r} must be 'rk4' or 'adaptive'")
+    if method == "adaptive" and turbulence is not None:
+        raise InputError("method 'adaptive' flies still air only (simulate flies turbulence)")
     params = _parameters(aircraft)
     count = params.shape[0]
     if isinstance(start, Sequence) and not isinstance(start, str) and count == 1:
@@ -337,6 +347,19 @@ def simulate_batch(
     elevator_signal = elevator if elevator is not None else zero()
     power = throttle if engine else thrust
     thrust_signal = power if power is not None else zero()
+    if method == "adaptive":
+        return _adaptive(
+            aircraft,
+            states,
+            base,
+            duration_s,
+            (elevator_signal, thrust_signal),
+            (engine, actuator, burn_fuel),
+            step_s,
+            _history_rows(histories, count),
+            int(history_every),
+            (min_airspeed_mps, ground_altitude_m),
+        )
     # the kernel's vehicle state: rigid body, servo position, spool thrust, fuel burned
     states = np.column_stack((states, base, np.zeros(count)))
     if engine:
@@ -451,4 +474,96 @@ def _gusts_on_grid(
             seeds=seeds,
             ramp_s=ramp_s,
         )
+    )
+
+
+def _row(aircraft: Aircraft | Sequence[Aircraft], i: int) -> Aircraft:
+    """Aircraft i of a list, of a stacked batch, or the one aircraft."""
+    if not isinstance(aircraft, Aircraft):
+        return aircraft[i]
+    if np.ndim(aircraft.mass_kg) == 0:
+        return aircraft
+
+    def pick(obj: Any) -> dict[str, Any]:
+        return {
+            f.name: getattr(obj, f.name)[i]
+            for f in dataclasses.fields(obj)
+            if isinstance(getattr(obj, f.name), np.ndarray)
+        }
+
+    aero = dataclasses.replace(aircraft.aero, **pick(aircraft.aero))
+    return dataclasses.replace(aircraft, aero=aero, **pick(aircraft))
+
+
+def _adaptive(
+    aircraft: Aircraft | Sequence[Aircraft],
+    states: NDArray[np.float64],
+    base: NDArray[np.float64],
+    duration_s: float,
+    signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
+    vehicle: tuple[bool, bool, bool],
+    step_s: float,
+    rows: NDArray[np.int64],
+    every: int,
+    limits: tuple[float, float],
+) -> BatchResult:
+    """The batch by the adaptive method, one :func:`~gffsim.simulate.simulate` per aircraft."""
+    from gffsim.dynamics.longitudinal import observations
+    from gffsim.simulate import simulate
+    from gffsim.vehicle import FlightTestSetup
+
+    engine, actuator, burn_fuel = vehicle
+    setup = FlightTestSetup(engine=engine, actuator=actuator, burn_fuel=burn_fuel)
+    count = states.shape[0]
+    sample_count = int(np.floor(duration_s / step_s * (1 + 1e-12))) + 1
+    history_time = np.asarray(np.arange(sample_count) * step_s, dtype=float)[::every]
+    histories = np.full((rows.size, history_time.size, len(OUTPUT_NAMES)), np.nan)
+    slot = {int(r): k for k, r in enumerate(rows)}
+    reductions = np.empty((count, 2 * len(OUTPUT_NAMES)))
+    final = np.empty((count, 6))
+    stop_code = np.zeros(count, dtype=np.int64)
+    stop_time = np.empty(count)
+    power = {"throttle_increment" if engine else "thrust": signals[1]}
+    for i in range(count):
+        one = _row(aircraft, i)
+        run = simulate(
+            one,
+            states[i],
+            duration_s,
+            base_inputs=base[i],
+            elevator=signals[0],
+            setup=setup,
+            rate_hz=1.0 / step_s,
+            method="adaptive",
+            rtol=1e-12,
+            atol=1e-14,
+            min_airspeed_mps=limits[0],
+            ground_altitude_m=limits[1],
+            **power,
+        )
+        mass = run.extra.get("mass_kg")
+        y = observations(run.states, run.inputs, one, mass_kg=mass)
+        table = np.column_stack([y[name] for name in OUTPUT_NAMES])
+        reductions[i, : len(OUTPUT_NAMES)] = table.max(axis=0)
+        reductions[i, len(OUTPUT_NAMES) :] = table.min(axis=0)
+        final[i] = run.states[-1]
+        stop_time[i] = run.stop_time_s
+        if not run.completed:
+            stop_code[i] = next(
+                (j for j, reason in enumerate(_REASONS) if run.stop_reason.startswith(reason)),
+                len(STOP_REASONS),
+            )
+        if i in slot:
+            kept = table[::every]
+            histories[slot[i], : kept.shape[0]] = kept
+    names = [f"{name}_max" for name in OUTPUT_NAMES] + [f"{name}_min" for name in OUTPUT_NAMES]
+    return BatchResult(
+        grid_s=np.asarray(np.arange(sample_count) * step_s, dtype=float),
+        reductions={name: reductions[:, j].copy() for j, name in enumerate(names)},
+        final_states=final,
+        stop_code=stop_code,
+        stop_time_s=stop_time,
+        history_index=rows,
+        history_time_s=history_time,
+        histories=histories,
     )
