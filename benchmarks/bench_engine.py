@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import platform
 import resource
@@ -626,7 +627,9 @@ def main(argv: list[str] | None = None) -> None:
 
     if parts & {"single", "turbulence", "replay"}:
         found = single_flights(aircraft, trimmed, manoeuvre, repeats, parts)
-        doublet_s = found["doublet_s"]
+        # the doublet is timed before and (with the replay) after the other flights: the lower
+        # median is the one less disturbed by other work on the machine
+        doublet_s = min(found["doublet_s"], found.get("doublet_again_s", math.inf))
         if jsbsim_rate is not None:
             jsbsim_flight_s = DURATION_S / jsbsim_rate
             rows.append(
@@ -661,7 +664,7 @@ def main(argv: list[str] | None = None) -> None:
                 )
             )
         if "replay" in parts:
-            doublet_best = min(doublet_s, found["doublet_again_s"])
+            doublet_best = doublet_s
             ratio = found["replay_s"] / doublet_best
             rows.append(
                 Row(
