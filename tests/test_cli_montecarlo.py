@@ -193,7 +193,10 @@ def test_resume_refuses_other_settings_and_a_full_folder_needs_it(tmp_path, caps
         (["--histories", "20", "--duration", "1800"], "save fewer histories"),
         (["--runs", "1000000", "--duration", "1800"], "above the 1e+11 bound"),
         (["--from-covariance", "missing.json"], "missing.json: no such file"),
-        (["--maneuver", "file:THROTTLE"], "has a throttle column; a Monte Carlo flies the rigid"),
+        (["--maneuver", "file:THROTTLE"], "its throttle column needs --engine"),
+        (["--throttle-maneuver", "step"], "--throttle-maneuver needs --engine"),
+        (["--burn-fuel"], "--burn-fuel needs --engine"),
+        (["--engine", "--throttle-maneuver", "step", "--throttle-start", "5"], "at or after"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, words):
@@ -302,3 +305,20 @@ def test_a_file_input_flies_as_the_doublet_it_samples(tmp_path, capsys):
     file_rows = summary(tmp_path / "c").to_pydict()
     for name in ("alpha_max_rad", "alpha_min_rad", "nz_max_g", "altitude_min_m"):
         assert file_rows[name] == pytest.approx(doublet_rows[name], abs=1e-12), name
+
+
+def test_the_engine_flies_a_throttle_step_and_its_settings_are_stored(tmp_path, capsys):
+    """A +0.3 throttle step at 1 s: the spool accelerates the GFF, so every run's peak airspeed
+    is above its start (the nominal 40 m/s, no airspeed dispersed here)."""
+    out = tmp_path / "mc"
+    args = [*BASE[:-2], "--engine", "--burn-fuel", "--throttle-maneuver", "step",
+            "--throttle-amplitude", "0.3", "--no-plots", "--out", str(out)]  # fmt: skip
+    code, _, err = run(capsys, *args)
+    assert code == 0, err
+    rows = summary(out).to_pydict()
+    assert all(v > 40.5 for v in rows["airspeed_max_mps"])
+    stored = json.loads((out / "run.json").read_text())
+    assert stored["engine"] and stored["burn_fuel"] and not stored["actuator"]
+    assert (stored["throttle_maneuver"], stored["throttle_amplitude"]) == ("step", 0.3)
+    code, _, err = run(capsys, *[a for a in args if a != "--burn-fuel"], "--resume")
+    assert code == 2 and "burn_fuel: stored true, now false" in err

@@ -370,3 +370,47 @@ def test_a_run_that_meets_the_ground_keeps_its_history_up_to_the_stop(gff14):
     assert altitude[-1] < 0.0 < altitude[-2]
     assert chunk.columns["altitude_min_m"][0] == altitude.min()
     assert chunk.columns["alpha_max_rad"][0] == kept[:, OUTPUT_NAMES.index("alpha_rad")].max()
+
+
+def test_the_engine_servo_and_fuel_fly_as_in_simulate(gff14, trim_40mps):
+    """With no spread, each run is the GFF with its spool, servo and fuel burn, which
+    :func:`gffsim.simulate.simulate` flies adaptively (DOP853) through the same inputs."""
+    from gffsim.inputs import step
+    from gffsim.vehicle import FlightTestSetup
+
+    elevator, throttle = doublet(math.radians(2.0), 1.0, 0.5), step(0.3, 2.0)
+    p = plan(gff14, "CD0=normal:0.025:0", elevator=elevator, throttle=throttle, engine=True,
+             actuator=True, burn_fuel=True, duration_s=6.0, runs=2,
+             step_s=0.02 * gff14.actuator.time_constant_s)  # fmt: skip
+    chunk = fly_chunk(p, 0, 2)
+    setup = FlightTestSetup(engine=True, actuator=True, burn_fuel=True)
+    reference = simulate(gff14, trim_40mps, 6.0, elevator=elevator, throttle_increment=throttle,
+                         setup=setup, rate_hz=2000.0, method="adaptive")  # fmt: skip
+    assert chunk.columns["status"].tolist() == ["flown"] * 2
+    assert chunk.columns["alpha_max_rad"] == pytest.approx(reference.alpha_rad.max(), abs=2e-6)
+    assert chunk.columns["alpha_min_rad"] == pytest.approx(reference.alpha_rad.min(), abs=2e-6)
+    speed = reference.airspeed_mps
+    assert chunk.columns["airspeed_max_mps"] == pytest.approx(speed.max(), abs=1e-4)
+    # the servo's lag and the spool change the answer: the rigid aircraft peaks elsewhere
+    rigid = fly_chunk(plan(gff14, "CD0=normal:0.025:0", elevator=elevator, duration_s=6.0,
+                           runs=1), 0, 1)  # fmt: skip
+    assert abs(rigid.columns["alpha_max_rad"][0] - reference.alpha_rad.max()) > 1e-4
+
+
+def test_a_throttle_input_beyond_idle_or_maximum_is_not_flown(gff14, trim_40mps):
+    from gffsim.inputs import step
+
+    # the GFF's trim throttle at 40 m/s is 0.147 (the trim's own, TrimResult.throttle): +0.9
+    # passes 1, and -0.2 passes 0
+    base = trim_40mps.throttle
+    assert base == pytest.approx(0.147, abs=5e-4)
+    for amplitude in (0.9, -0.2):
+        p = plan(gff14, "CD0=normal:0.025:0", throttle=step(amplitude, 1.0), engine=True, runs=2)
+        chunk = fly_chunk(p, 0, 2)
+        assert chunk.columns["status"].tolist() == ["throttle limit"] * 2
+        words = f"trim throttle {base:.3f} plus the input reaches {base + amplitude:.3f}"
+        assert words in chunk.columns["stop_reason"][0]
+    p = plan(gff14, "CD0=normal:0.025:0", throttle=step(0.5, 1.0), engine=True, runs=1)
+    assert fly_chunk(p, 0, 1).columns["status"].tolist() == ["flown"]
+    with pytest.raises(InputError, match="needs the engine"):
+        plan(gff14, "CD0=normal:0.025:0", throttle=step(0.1, 1.0))

@@ -40,6 +40,7 @@ from gffsim.cli import (
     _check_start,
     _Deferred,
     _flight_condition,
+    _flight_test_setup,
     _input_options,
     _read_maneuver_file,
     _turbulence_ramp_option,
@@ -395,12 +396,38 @@ def _elevator_amplitude() -> Callable[[Any], Any]:
     help=f"Length of each run [s], up to {MAX_DURATION_S:g}.",
 )
 @_with_options(_input_options("", "Elevator", _elevator_amplitude(), 0.5))
+@_with_options(
+    _input_options(
+        "throttle-",
+        "Throttle",
+        click.option(
+            "--throttle-amplitude",
+            "throttle_amplitude",
+            default=0.1,
+            show_default=True,
+            metavar="FRACTION",
+            type=FiniteFloat(-1, 1),
+            help="Throttle input amplitude, an increment over each run's trim throttle as a "
+            "fraction of the full range (0 idle, 1 maximum). A run whose trim plus input "
+            "leaves 0 to 1 is not flown (status 'throttle limit').",
+        ),
+        2.0,
+    )
+)
 @click.option(
     "--interpolation",
     default=None,
     type=click.Choice(["zoh", "linear"]),
     help="With --maneuver file:CSV: zoh (the default) holds each sample until the next; "
     "linear interpolates between samples.",
+)
+@click.option("--engine", is_flag=True, help="Engine spool dynamics (the model file's [engine]).")
+@click.option("--burn-fuel", is_flag=True, help="With --engine: mass falls as fuel burns.")
+@click.option(
+    "--actuator",
+    is_flag=True,
+    help="Elevator servo (the model file's [actuator]): limits, rate limit and lag; the steps "
+    "are then at most 1/50 of its lag.",
 )
 @click.option(
     "--turbulence",
@@ -525,7 +552,14 @@ def montecarlo(
     amplitude_deg: float,
     start_s: float,
     width_s: float,
+    throttle_maneuver: str,
+    throttle_amplitude: float,
+    throttle_start_s: float,
+    throttle_width_s: float,
     interpolation: str | None,
+    engine: bool,
+    burn_fuel: bool,
+    actuator: bool,
     turbulence: str | None,
     turbulence_ramp_s: float | None,
     runs: int,
@@ -546,12 +580,13 @@ def montecarlo(
     Many runs from trim, with dispersed parameters and start conditions. Each run draws its
     dispersed values from its own random stream (from --seed and the run's number alone, so the
     results do not depend on the chunking or the workers), trims, and flies the manoeuvre with
-    the batched engine (the rigid aircraft of the paper, COB-2021-1010, with a fixed 0.01 s
-    Runge-Kutta step). summary.parquet has one row per run: run, seed, the dispersed values,
-    status, stop_reason, stop_time_s, the trim, and the peak and minimum of each output
-    (alpha_max_rad, nz_max_g, altitude_min_m, ...). A run not flown (no trim, an elevator
-    limit, a draw outside the plausible range) says why in status and stop_reason and has no
-    reductions (null).
+    the batched engine (the aircraft of the paper, COB-2021-1010, with its engine, servo and
+    fuel burn if --engine, --actuator, --burn-fuel; fixed 0.01 s Runge-Kutta steps).
+    summary.parquet has one row per run: run, seed, the dispersed values, status, stop_reason,
+    stop_time_s, the trim, and the peak and minimum of each output (alpha_max_rad, nz_max_g,
+    altitude_min_m, ...). A run not flown (no trim, an elevator or throttle limit, a draw
+    outside the plausible range) says why in status and stop_reason and has no reductions
+    (null).
 
     Chunks are written as they finish; after an interruption, --resume flies the rest.
     """
@@ -565,12 +600,6 @@ def montecarlo(
         _require("distributed", "--workers and --scheduler")
     if histories > runs:
         raise InputError(f"--histories {histories}: more than --runs {runs}")
-    samples = history_sample_count(duration_s, STEP_S, history_every)
-    if histories * samples > MAX_HISTORY_SAMPLES:
-        raise InputError(
-            f"--histories {histories} x {samples:,} samples per run is above "
-            f"{MAX_HISTORY_SAMPLES:,} samples; save fewer histories or raise --history-every"
-        )
     if turbulence_ramp_s is not None and turbulence is None:
         raise InputError("--turbulence-ramp needs --turbulence")
     input_file = maneuver[len(_FILE_PREFIX) :] if maneuver.startswith(_FILE_PREFIX) else None
@@ -578,28 +607,45 @@ def montecarlo(
         _check_start("--start", start_s, maneuver, "--maneuver", duration_s)
         if interpolation is not None:
             raise InputError("--interpolation applies to --maneuver file:CSV only")
+    _check_start(
+        "--throttle-start", throttle_start_s, throttle_maneuver, "--throttle-maneuver", duration_s
+    )
+    if throttle_maneuver != "none" and not engine:
+        raise InputError("--throttle-maneuver needs --engine (the throttle drives the engine)")
 
     singles = tuple(parse_dispersion(text) for text in dispersions)
     covariance = _read_covariance(covariance_path) if covariance_path is not None else None
     spread = Dispersions(singles, covariance)
     model = load_aircraft(aircraft)
+    setup = _flight_test_setup(  # checks the aircraft has what is switched on
+        model,
+        engine=engine,
+        burn_fuel=burn_fuel,
+        actuator=actuator,
+        turbulence=turbulence,
+        turbulence_ramp_s=turbulence_ramp_s,
+        gusts=(),
+        sensors=False,
+        seed=None,
+    )
     elevator: Any
+    throttle: Any = None
     if input_file is not None:
-        # engine=True lets a throttle column through, to be refused here in the words of
-        # this command, which flies the rigid aircraft (no engine)
         signals = _read_maneuver_file(
-            input_file, interpolation or "zoh", duration_s, engine=True, other="none"
+            input_file, interpolation or "zoh", duration_s, engine=engine, other=throttle_maneuver
         )
-        if signals.throttle is not None:
-            raise InputError(
-                f"--maneuver {_FILE_PREFIX}{shown(input_file)}: has a throttle column; a Monte "
-                "Carlo flies the rigid aircraft, without an engine: give time_s,elevator_rad only"
-            )
-        elevator = signals.elevator
+        elevator, throttle = signals.elevator, signals.throttle
     else:
         factory = _MANOEUVRES[maneuver]
         elevator = factory(math.radians(amplitude_deg), start_s, width_s) if factory else None
-    from gffsim.vehicle import DEFAULT_TURBULENCE_RAMP_S
+    throttle_factory = _MANOEUVRES[throttle_maneuver]
+    if throttle_factory is not None:
+        throttle = throttle_factory(throttle_amplitude, throttle_start_s, throttle_width_s)
+    step_s = STEP_S
+    if actuator and model.actuator is not None:  # the engine's own rule (batch, simulate)
+        from gffsim.integrator import SERVO_STEP_LAGS
+
+        step_s = min(STEP_S, SERVO_STEP_LAGS * model.actuator.time_constant_s)
 
     plan = MonteCarloPlan(
         aircraft=model,
@@ -609,16 +655,24 @@ def montecarlo(
         gamma_rad=math.radians(gamma_deg),
         duration_s=duration_s,
         elevator=elevator,
+        throttle=throttle,
+        engine=engine,
+        actuator=actuator,
+        burn_fuel=burn_fuel,
         turbulence=turbulence,
-        turbulence_ramp_s=(
-            DEFAULT_TURBULENCE_RAMP_S if turbulence_ramp_s is None else turbulence_ramp_s
-        ),
+        turbulence_ramp_s=setup.turbulence_ramp_s,
         master_seed=seed,
         runs=runs,
         histories=histories,
         history_every=history_every,
-        step_s=STEP_S,
+        step_s=step_s,
     )
+    samples = history_sample_count(duration_s, step_s, history_every)
+    if histories * samples > MAX_HISTORY_SAMPLES:
+        raise InputError(
+            f"--histories {histories} x {samples:,} samples per run is above "
+            f"{MAX_HISTORY_SAMPLES:,} samples; save fewer histories or raise --history-every"
+        )
     settings = _settings(
         plan,
         aircraft=aircraft,
@@ -626,6 +680,10 @@ def montecarlo(
         amplitude_deg=amplitude_deg,
         start_s=start_s,
         width_s=width_s,
+        throttle_maneuver=throttle_maneuver,
+        throttle_amplitude=throttle_amplitude,
+        throttle_start_s=throttle_start_s,
+        throttle_width_s=throttle_width_s,
         interpolation=interpolation,
         input_file=input_file,
         chunk_size=chunk_size,
@@ -743,6 +801,13 @@ def _settings(plan: MonteCarloPlan, **given: Any) -> dict[str, Any]:
         "width_s": given["width_s"],
         "interpolation": given["interpolation"],
         "maneuver_file_sha256": None if input_file is None else _file_digest(input_file),
+        "throttle_maneuver": given["throttle_maneuver"],
+        "throttle_amplitude": given["throttle_amplitude"],
+        "throttle_start_s": given["throttle_start_s"],
+        "throttle_width_s": given["throttle_width_s"],
+        "engine": plan.engine,
+        "actuator": plan.actuator,
+        "burn_fuel": plan.burn_fuel,
         "turbulence": plan.turbulence,
         "turbulence_ramp_s": plan.turbulence_ramp_s,
         "dispersions": [d.text for d in plan.dispersions.singles],

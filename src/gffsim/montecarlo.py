@@ -31,12 +31,18 @@ Draws outside the plausible range
 Runs that are not flown
     Each row has a ``status``: ``flown``; ``no trim`` (the trim does not exist; ``stop_reason``
     is ``"no trim: <reason>"``, a :class:`~gffsim.errors.TrimError` reason such as
-    ``thrust_above_max``); ``elevator limit`` (the trim elevator plus the input would pass an
-    elevator limit); or ``outside range``. A run that is not flown has no reductions: they are
+    ``thrust_above_max``); ``elevator limit`` or ``throttle limit`` (below); or ``outside
+    range``. A run that is not flown has no reductions: they are
     missing (null), never NaN.
 
-The aircraft flown is the rigid aircraft of the paper (COB-2021-1010 eqs 9-14): the model file's
-engine, servo and sensors are left out, as in the batched engine.
+The aircraft flown is the rigid aircraft of the paper (COB-2021-1010 eqs 9-14), with its
+engine spool, elevator servo and fuel burn when asked for (``engine``, ``actuator``,
+``burn_fuel``): the model file's ``[engine]`` and ``[actuator]``, shared by every run. Without
+a servo, a run whose trim elevator plus the input would pass an elevator limit is not flown
+(status ``elevator limit``), as :func:`gffsim.simulate.simulate` refuses it; with one, the servo
+stops at the limits. With the engine, a run whose trim throttle plus the throttle input leaves
+0 (idle) to 1 (maximum) is not flown (status ``throttle limit``), as ``gffsim simulate`` refuses
+it.
 """
 
 from __future__ import annotations
@@ -103,7 +109,7 @@ START_CONDITIONS: dict[str, tuple[float, float, str]] = {
 }
 _OPEN_BELOW = {"airspeed_mps"}  # a positive airspeed: 0 itself is outside
 
-STATUSES = ("flown", "no trim", "elevator limit", "outside range")
+STATUSES = ("flown", "no trim", "elevator limit", "throttle limit", "outside range")
 """The ``status`` of a run: flown, or why it was not."""
 
 
@@ -605,6 +611,10 @@ class MonteCarloPlan:
         Length of each run [s].
     elevator
         Elevator increment over each run's trim [rad], or None.
+    throttle
+        Throttle increment over each run's trim throttle [-] (with ``engine``), or None.
+    engine, actuator, burn_fuel
+        Fly the aircraft's engine spool, its elevator servo, and fuel burn (with ``engine``).
     turbulence
         ``None``, ``"light"``, ``"moderate"`` or ``"severe"`` (Dryden, MIL-F-8785C).
     turbulence_ramp_s
@@ -618,7 +628,8 @@ class MonteCarloPlan:
     history_every
         Keep every k-th integration step in the histories [-].
     step_s
-        Fixed Runge-Kutta step of the batched engine [s].
+        Fixed Runge-Kutta step of the batched engine [s]; with the servo the engine takes at
+        most 1/50 of its lag (give that step here, so that the bounds count it).
     """
 
     aircraft: Aircraft
@@ -628,6 +639,10 @@ class MonteCarloPlan:
     gamma_rad: float
     duration_s: float
     elevator: PiecewiseConstant | Sampled | None = None
+    throttle: PiecewiseConstant | Sampled | None = None
+    engine: bool = False
+    actuator: bool = False
+    burn_fuel: bool = False
     turbulence: str | None = None
     turbulence_ramp_s: float = 5.0
     master_seed: int = 0
@@ -652,8 +667,10 @@ class MonteCarloPlan:
                 f"{self.step_s:g} s steps is {steps:.3g} aircraft-steps, above the "
                 f"{MAX_AIRCRAFT_STEPS:.3g} bound (hours of computing); fly fewer or shorter runs"
             )
-        rigid = self.aircraft.replace(engine=None, actuator=None, sensors=())
-        object.__setattr__(self, "aircraft", rigid)
+        if self.throttle is not None and not self.engine:
+            raise InputError("a throttle input needs the engine (engine=True)")
+        if self.burn_fuel and not self.engine:
+            raise InputError("burning fuel needs the engine (engine=True)")
 
     @property
     def columns(self) -> tuple[str, ...]:
@@ -806,8 +823,9 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
         trim_thrust[candidates] = bt.thrust_N
         trimmed[candidates] = ok
 
-    # the elevator input must stay within each run's limits (simulate refuses it otherwise)
-    if plan.elevator is not None:
+    # without a servo the elevator input must stay within each run's limits (simulate refuses
+    # it otherwise; a servo stops at them)
+    if plan.elevator is not None and not plan.actuator:
         low, high = plan.elevator.value_range
         e_min = _attribute(plan, values, "elevator_min_rad")
         e_max = _attribute(plan, values, "elevator_max_rad")
@@ -819,6 +837,21 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
                 f"elevator limit: trim {math.degrees(trim_elevator[i]):+.2f} deg plus the input "
                 f"reaches {math.degrees(peak):+.2f} deg, beyond "
                 f"{math.degrees(e_min[i]):+.2f} to {math.degrees(e_max[i]):+.2f} deg"
+            )
+
+    # the throttle input must keep each run's trim throttle plus it within idle to maximum
+    if plan.throttle is not None:
+        low, high = plan.throttle.value_range
+        idle = _attribute(plan, values, "thrust_idle_N")
+        most = _attribute(plan, values, "thrust_max_N")
+        base = np.where(trimmed, (trim_thrust - idle) / np.where(most > idle, most - idle, 1.0), 0)
+        beyond = (status == "flown") & ((base + high > 1.0) | (base + low < 0.0))
+        for i in np.flatnonzero(beyond):
+            status[i] = "throttle limit"
+            peak = base[i] + (high if base[i] + high > 1.0 else low)
+            reason[i] = (
+                f"throttle limit: trim throttle {base[i]:.3f} plus the input reaches "
+                f"{peak:.3f}, outside 0 (idle) to 1 (maximum)"
             )
 
     flown = np.flatnonzero(status == "flown")
@@ -844,6 +877,10 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
             plan.duration_s,
             base_inputs=inputs[flown],
             elevator=plan.elevator,
+            throttle=plan.throttle,
+            engine=plan.engine,
+            actuator=plan.actuator,
+            burn_fuel=plan.burn_fuel,
             turbulence=plan.turbulence,
             seeds=seeds[flown] if plan.turbulence is not None else None,
             turbulence_ramp_s=plan.turbulence_ramp_s,
