@@ -554,7 +554,9 @@ IRREGULAR_GRID = 0.3 + np.cumsum(
 )
 
 
-@pytest.mark.parametrize("grid", [UNIFORM_GRID, IRREGULAR_GRID], ids=["uniform", "irregular"])
+@pytest.mark.parametrize(
+    "grid", [UNIFORM_GRID, IRREGULAR_GRID, np.array([2.0])], ids=["uniform", "irregular", "one"]
+)
 @pytest.mark.parametrize(
     ("altitude_m", "intensity", "airspeed_mps"), [(100.0, "moderate", 40.0), (20.0, "severe", 18.0)]
 )
@@ -634,28 +636,28 @@ def test_aircraft_i_alone_meets_row_i_of_the_batch_and_any_chunk(grid):
 
 
 def test_the_step_loop_and_lfilter_run_the_same_recursion(monkeypatch):
-    # a uniform grid longer than _STEP_LOOP_MAX_POINTS (a long single record) goes through
-    # lfilter, a shorter one through the step loop: on the same grid they agree to rounding.
+    # a uniform grid goes through lfilter, an irregular one through the step loop (a uniform
+    # one too up to _STEP_LOOP_MAX_POINTS): on the same grid they agree to rounding.
     # The grid's steps are exact binary fractions here: the loop takes each step as it is,
     # lfilter the mean, and on k * 0.01 the steps differ by up to 3e-13 of themselves, which
     # moves the gusts by up to 8e-12 m/s
     from gffsim import turbulence
 
     grid = np.arange(2561) / 128.0
-    looped = turbulence.dryden_gusts(grid, intensity="severe", **BATCH)
-    monkeypatch.setattr(turbulence, "_STEP_LOOP_MAX_POINTS", 10)
     filtered = turbulence.dryden_gusts(grid, intensity="severe", **BATCH)
+    monkeypatch.setattr(turbulence, "_STEP_LOOP_MAX_POINTS", 10**9)
+    looped = turbulence.dryden_gusts(grid, intensity="severe", **BATCH)
     np.testing.assert_allclose(filtered, looped, rtol=0, atol=1e-13)
     assert np.abs(looped).max() > 1.0
 
 
 @pytest.mark.parametrize(("altitude_m", "intensity", "airspeed_mps", "rate_hz"), GAIN_CASES)
-def test_the_lfilter_path_has_the_mil_f_8785c_intensity_exactly(
+def test_the_step_loop_on_a_uniform_grid_has_the_mil_f_8785c_intensity_exactly(
     monkeypatch, altitude_m, intensity, airspeed_mps, rate_hz
 ):
     from gffsim import turbulence
 
-    monkeypatch.setattr(turbulence, "_STEP_LOOP_MAX_POINTS", 10)
+    monkeypatch.setattr(turbulence, "_STEP_LOOP_MAX_POINTS", 10**9)
     errors = dryden_gain_errors(altitude_m, intensity, airspeed_mps, rate_hz)
     assert max(errors.values()) < 1e-9, errors
 

@@ -191,11 +191,11 @@ def dryden_psd(
 # the first sample is drawn from them, so the series is stationary from its first sample.
 
 
-# Grid points up to which the recursion is a loop over the steps, vectorised over aircraft (here,
-# noise included: about 9 us a step for one aircraft, 0.15 us an aircraft-step for a thousand);
-# beyond, on a uniform grid, scipy's lfilter (about 0.13 us a sample, with no loop in Python).
-# 20 000 points: a batch's 100 s at 10 ms (ends and middles), or a single run's 1000 s at 20 Hz.
-_STEP_LOOP_MAX_POINTS = 20_000
+# A uniform grid goes through scipy's lfilter, any other through a loop over the steps,
+# vectorised over aircraft (measured here, noise included: 1024 aircraft on 4001 times 0.37 s
+# either way; one aircraft's 60 s at 20 Hz 0.3 ms by lfilter, 8 ms by the loop). Uniform grids
+# of at most this many points take the loop too (none; the tests compare the two with it).
+_STEP_LOOP_MAX_POINTS = 0
 
 
 def _dryden_scales(
@@ -281,25 +281,22 @@ def _filtered(
     """Unit-sigma u_g and w_g (N, n) on ``grid_s`` from unit normal draws ``noise`` (3, N, n),
     for filters of time constants T_u, T_w (N,) [s]. Overwrites ``noise``.
 
-    The recursion z_0 = v_0, z_k = Phi_k z_(k-1) + v_k (each v_k = L_k e_k) is run by a loop
-    over the steps, vectorised over the aircraft; on a uniform grid of more than
-    :data:`_STEP_LOOP_MAX_POINTS` points (a long single record) by ``scipy.signal.lfilter``
-    instead, once for each set of aircraft sharing T_u and T_w. The choice depends on the grid
-    alone, so an aircraft's gusts do not depend on the batch it is in.
+    The recursion z_0 = v_0, z_k = Phi_k z_(k-1) + v_k (each v_k = L_k e_k) is run on a uniform
+    grid by ``scipy.signal.lfilter``, once for each set of aircraft sharing T_u and T_w, and on
+    any other by a loop over the steps, vectorised over the aircraft. The choice depends on the
+    grid alone, so an aircraft's gusts do not depend on the batch it is in.
     """
     steps = np.diff(grid_s)
     c_u, c_w = _output_gains()
-    uniform = steps.size == 0 or np.ptp(steps) <= 1e-9 * steps.mean()
+    uniform = steps.size > 0 and np.ptp(steps) <= 1e-9 * steps.mean()  # one time: the loop's
     if uniform and grid_s.size > _STEP_LOOP_MAX_POINTS:
         from scipy.signal import lfilter
 
-        step = (grid_s[-1] - grid_s[0]) / steps.size if steps.size else 0.0
+        step = (grid_s[-1] - grid_s[0]) / steps.size
         pairs, group = np.unique(np.column_stack((time_u_s, time_w_s)), axis=0, return_inverse=True)
         group = group.ravel()
         r_u, r_w = step / pairs[:, 0], step / pairs[:, 1]
         phi_u, _ = _transitions(r_u, r_w)
-        gust_u = np.empty(noise.shape[1:])
-        gust_w = np.empty(noise.shape[1:])
         for g in range(pairs.shape[0]):
             mine = np.flatnonzero(group == g)
             every = mine.size == noise.shape[1]
@@ -310,17 +307,22 @@ def _filtered(
             # Jordan form): two first-order recursions of pole lam, zeta_2 driven by the noise,
             # zeta_1 by the noise and lam r zeta_2 of the step before; z = P zeta. (A second-
             # order lfilter of the same recursion has a double pole near 1 and loses 5 digits.)
+            # Each result takes the place of its input: about 8 bytes a sample more at the peak.
             lam, r = np.exp(-r_w[g]), r_w[g]  # the decay of _transitions
-            zeta_2 = lfilter([1.0], [1.0, -lam], part[1] + part[2], axis=-1)  # s = P^-1 v
-            drive = -part[2]
-            drive[:, 1:] += (lam * r) * zeta_2[:, :-1]
-            zeta_1 = lfilter([1.0], [1.0, -lam], drive, axis=-1)
-            u = c_u * lfilter([1.0], [1.0, -phi_u[g]], part[0], axis=-1)
-            w = (c_w[0] - c_w[1]) * zeta_1 + c_w[0] * zeta_2  # c . P zeta
-            if every:
-                return u, w
-            gust_u[mine], gust_w[mine] = u, w
-        return gust_u, gust_w
+            pole = [1.0, -lam]
+            part[1] += part[2]  # s = P^-1 v: s_2 = v_1 + v_2, s_1 = -v_2
+            part[2] *= -1.0
+            part[1] = lfilter([1.0], pole, part[1], axis=-1)  # zeta_2
+            part[2, :, 1:] += (lam * r) * part[1, :, :-1]
+            part[2] = lfilter([1.0], pole, part[2], axis=-1)  # zeta_1
+            part[2] *= c_w[0] - c_w[1]  # w = c . P zeta = (c_0 - c_1) zeta_1 + c_0 zeta_2
+            part[1] *= c_w[0]
+            part[1] += part[2]
+            part[0] = lfilter([1.0], [1.0, -phi_u[g]], part[0], axis=-1)
+            part[0] *= c_u
+            if not every:
+                noise[:2, mine] = part[:2]
+        return noise[0], noise[1]
     # any grid: exact for each step length (the grid's few distinct steps share the work)
     distinct, which = np.unique(steps, return_inverse=True)
     r_u = distinct[:, None] / time_u_s[None, :]
@@ -574,10 +576,11 @@ def turbulence_ramp(time_s: ArrayLike, ramp_s: float) -> NDArray[np.float64]:
         r(t), 0 at t <= 0 and 1 from T_r on [-].
     """
     t = np.asarray(time_s, dtype=float)
-    if ramp_s <= 0:
-        return np.ones_like(t)
-    inside = 0.5 * (1.0 - np.cos(np.pi * np.clip(t, 0.0, ramp_s) / ramp_s))
-    return np.where(t < ramp_s, inside, 1.0)
+    factor = np.ones_like(t)
+    if ramp_s > 0:
+        early = t < ramp_s  # the cosine only there: simulate reads the wind at every stage
+        factor[early] = 0.5 * (1.0 - np.cos(np.pi * np.clip(t[early], 0.0, ramp_s) / ramp_s))
+    return factor
 
 
 @dataclass(frozen=True)
