@@ -244,3 +244,17 @@ def test_the_adaptive_option_agrees_with_the_compiled_batch(dispersed):
     np.testing.assert_array_equal(
         stacked.reductions["alpha_rad_max"], adaptive.reductions["alpha_rad_max"]
     )
+
+
+def test_turbulent_chunks_stay_within_the_generator_bound(gff, monkeypatch):
+    # a long turbulent flight is cut into chunks small enough for the gust generator, and the
+    # chunking changes nothing: each aircraft's gusts come from its own seed
+    import gffsim.turbulence as turbulence
+
+    t = trim(gff, 40.0, 100.0)
+    seeds = np.arange(5) + 11
+    whole = simulate_batch(gff, [t] * 5, 2.0, turbulence="moderate", seeds=seeds, histories=5)
+    monkeypatch.setattr(turbulence, "MAX_TURBULENCE_SAMPLES", 2 * 401)  # two aircraft a chunk
+    cut = simulate_batch(gff, [t] * 5, 2.0, turbulence="moderate", seeds=seeds, histories=5)
+    np.testing.assert_array_equal(cut.histories, whole.histories)
+    assert np.ptp(whole.history("air_alpha_rad")[0]) > 1e-4  # there is turbulence

@@ -411,8 +411,13 @@ def simulate_batch(
     stop_code = np.empty(count, dtype=np.int64)
     stop_time = np.empty(count)
     loop = _numba.compiled().batch_loop if chosen == "numba" else batch_loop_numpy
-    for first in range(0, count, _CHUNK):
-        part = slice(first, min(first + _CHUNK, count))
+    chunk = _CHUNK
+    if windy:  # the gusts of a chunk stay within the turbulence generator's bound
+        from gffsim.turbulence import MAX_TURBULENCE_SAMPLES
+
+        chunk = max(1, min(_CHUNK, int(MAX_TURBULENCE_SAMPLES // (2 * grid.size - 1))))
+    for first in range(0, count, chunk):
+        part = slice(first, min(first + chunk, count))
         if turbulence is not None and seed_array is not None:
             wind = _gusts_on_grid(
                 grid, states[part], turbulence, seed_array[part], turbulence_ramp_s

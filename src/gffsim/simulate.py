@@ -1142,8 +1142,8 @@ def _check_work(
         if turbulence_samples > MAX_TURBULENCE_SAMPLES:
             raise InputError(
                 f"turbulence over duration_s = {duration_s:g} s at turbulence_rate_hz = "
-                f"{setup.turbulence_rate_hz:g} Hz needs {turbulence_samples:.3g} samples "
-                f"(burn-in included); the limit is {MAX_TURBULENCE_SAMPLES:.3g}"
+                f"{setup.turbulence_rate_hz:g} Hz needs {turbulence_samples:.3g} samples; "
+                f"the limit is {MAX_TURBULENCE_SAMPLES:.3g}"
             )
     # evaluations of the equations of motion
     still_air = _EVALUATIONS_PER_S * duration_s + _EVALUATIONS_PER_SEGMENT * segments

@@ -26,7 +26,7 @@ from gffsim.dynamics.longitudinal import (
 from gffsim.errors import InputError, shown
 from gffsim.propulsion import Engine
 from gffsim.sensors import DEFAULT_SENSORS, Sensor
-from gffsim.turbulence import DiscreteGust, WindField
+from gffsim.turbulence import SAMPLE_RATE_RANGE_HZ, DiscreteGust, WindField
 
 __all__ = [
     "DEFAULT_TURBULENCE_RAMP_S",
@@ -41,7 +41,7 @@ __all__ = [
 
 DEFAULT_TURBULENCE_RAMP_S = 5.0  # see FlightTestSetup.turbulence_ramp_s
 TURBULENCE_RAMP_RANGE_S = (0.0, 600.0)
-TURBULENCE_RATE_RANGE_HZ = (0.1, 1000.0)
+TURBULENCE_RATE_RANGE_HZ = SAMPLE_RATE_RANGE_HZ  # the turbulence generator's own range
 
 
 # the hardware a setup switches on, and the model-file table the aircraft reads it from

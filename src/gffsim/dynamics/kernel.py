@@ -14,7 +14,8 @@ Layouts
 - The parameters ``p`` are indexable as ``p[P_MASS] ..`` (:data:`PARAMETER_LAYOUT`): one row of
   :func:`kernel_parameters` for one aircraft, or its transpose (``p[k]`` an array over aircraft).
 - The air-relative flow ``air`` is ``(V_air [m/s], alpha_air [rad], cos alpha_air,
-  sin alpha_air)``, from :func:`air_relative`, or ``(V, alpha, cos alpha, sin alpha)`` in still
+  sin alpha_air, cos alpha, sin alpha)`` (the last two of the inertial alpha), from
+  :func:`air_relative`, or ``(V, alpha, cos alpha, sin alpha, cos alpha, sin alpha)`` in still
   air. It is computed once per evaluation and shared by the forces, the observations and the
   stop events.
 
@@ -230,17 +231,20 @@ def air_relative(airspeed_mps: Any, alpha_rad: Any, gust_u_mps: Any, gust_w_mps:
     Returns
     -------
     tuple
-        V_air [m/s], alpha_air [rad], cos and sin of alpha_air [-].
+        V_air [m/s], alpha_air [rad], cos and sin of alpha_air [-], cos and sin of alpha [-].
     """
-    u_air = airspeed_mps * np.cos(alpha_rad) - gust_u_mps
-    w_air = airspeed_mps * np.sin(alpha_rad) - gust_w_mps
+    cos_alpha, sin_alpha = np.cos(alpha_rad), np.sin(alpha_rad)
+    u_air = airspeed_mps * cos_alpha - gust_u_mps
+    w_air = airspeed_mps * sin_alpha - gust_w_mps
     speed = np.sqrt(u_air * u_air + w_air * w_air)
-    return speed, np.arctan2(w_air, u_air), u_air / speed, w_air / speed
+    return speed, np.arctan2(w_air, u_air), u_air / speed, w_air / speed, cos_alpha, sin_alpha
 
 
 def still_air(airspeed_mps: Any, alpha_rad: Any) -> Any:
-    """The air-relative flow in still air: ``(V, alpha, cos alpha, sin alpha)``."""
-    return airspeed_mps, alpha_rad, np.cos(alpha_rad), np.sin(alpha_rad)
+    """The air-relative flow in still air: ``(V, alpha, cos alpha, sin alpha, cos alpha,
+    sin alpha)``."""
+    cos_alpha, sin_alpha = np.cos(alpha_rad), np.sin(alpha_rad)
+    return airspeed_mps, alpha_rad, cos_alpha, sin_alpha, cos_alpha, sin_alpha
 
 
 def body_loads(
@@ -301,7 +305,7 @@ def rigid_rates(
     """
     airspeed, alpha, theta, pitch_rate = z[0], z[1], z[2], z[3]
     force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, density_kgpm3, p)
-    cos_alpha, sin_alpha = np.cos(alpha), np.sin(alpha)
+    cos_alpha, sin_alpha = air[4], air[5]  # of the inertial alpha, from flow()
     along = force_x * cos_alpha + force_z * sin_alpha  # thrust cos(alpha) - drag, still air
     normal = force_z * cos_alpha - force_x * sin_alpha  # -thrust sin(alpha) - lift, still air
     gamma = theta - alpha
