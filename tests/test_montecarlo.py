@@ -414,3 +414,20 @@ def test_a_throttle_input_beyond_idle_or_maximum_is_not_flown(gff14, trim_40mps)
     assert fly_chunk(p, 0, 1).columns["status"].tolist() == ["flown"]
     with pytest.raises(InputError, match="needs the engine"):
         plan(gff14, "CD0=normal:0.025:0", throttle=step(0.1, 1.0))
+
+
+def test_turbulent_runs_beyond_the_gust_limit_are_flown_and_unchanged(gff14, monkeypatch):
+    """The engine reads each run's gusts at 2 n + 1 times, at most MAX_TURBULENCE_SAMPLES per
+    call of the gust generator: with that limit lowered to 1,000, 3 s runs (601 times each) are
+    cut into calls of one run, and every row is the one a single call gives."""
+    import gffsim.turbulence
+
+    p = plan(gff14, "Cm_q_per_rad=normal:-1.56:0.3", turbulence="light", duration_s=3.0,
+             runs=4, histories=3)  # fmt: skip
+    together = fly_chunk(p, 0, 4)
+    monkeypatch.setattr(gffsim.turbulence, "MAX_TURBULENCE_SAMPLES", 1000)
+    split = fly_chunk(p, 0, 4)
+    for name, column in together.columns.items():
+        assert np.array_equal(column, split.columns[name]), name
+    assert np.array_equal(together.histories, split.histories)
+    assert split.history_runs.tolist() == [0, 1, 2]

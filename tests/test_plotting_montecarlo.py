@@ -94,5 +94,15 @@ def test_the_fan_chart_draws_the_percentiles_of_the_runs_still_flying():
         histories[name] = np.ones(run.size)
     figure = plot_fan(histories)
     median = figure.axes[1].lines[0]  # alpha [deg]
+    # drawn while all three fly (fewer than 5 saved): at 0 and 0.5 s, not at 1 s
+    assert median.get_xdata().tolist() == [0.0, 0.5]
+    assert median.get_ydata() == pytest.approx([0.0, 2.0])
+    # the three four times over: at 1 s eight of twelve fly, so the median there is drawn,
+    # over the survivors (2 and 4 deg, four each)
+    twelve = {
+        k: np.concatenate([v + 3 * copy if k == "run" else v for copy in range(4)])
+        for k, v in histories.items()
+    }
+    median = plot_fan(twelve).axes[1].lines[0]
     assert median.get_xdata().tolist() == times.tolist()
-    assert median.get_ydata() == pytest.approx([0.0, 2.0, 3.0])  # 3 runs, 3 runs, then 2
+    assert median.get_ydata() == pytest.approx([0.0, 2.0, 3.0])

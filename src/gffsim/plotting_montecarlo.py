@@ -236,7 +236,8 @@ def plot_fan(
     ----------
     histories
         Long-format columns: ``run``, ``time_s`` [s] and the outputs (``alpha_rad`` [rad],
-        ``nz_g`` [g], ...). The percentiles at a time are over the runs still flying then.
+        ``nz_g`` [g], ...). The percentiles at a time are over the runs still flying then,
+        drawn while at least 5 of them (or all, if fewer are saved) still fly.
     path
         Save the figure here too.
     title
@@ -250,15 +251,16 @@ def plot_fan(
     times = np.asarray(histories["time_s"], dtype=float)
     grid, where = np.unique(times, return_inverse=True)
     runs = np.unique(np.asarray(histories["run"]))
+    # percentiles of the last few survivors mislead: drawn while 5 runs (or all) still fly
+    enough = min(runs.size, 5)
     for ax, (name, label, factor) in zip(figure.axes, _FAN, strict=True):
         values = np.asarray(histories[name], dtype=float) * factor
         # the runs' values on the common grid; NaN after a run's stop (plots only)
         table = np.full((runs.size, grid.size), np.nan)
         row = np.searchsorted(runs, np.asarray(histories["run"]))
         table[row, where] = values
-        present = np.isfinite(table)
-        counts = present.sum(axis=0)
-        band = counts > 0
+        counts = np.isfinite(table).sum(axis=0)
+        band = counts >= enough
         if band.any():
             t = grid[band]
             q = np.nanpercentile(table[:, band], [5, 25, 50, 75, 95], axis=0)
@@ -269,5 +271,8 @@ def plot_fan(
         ax.set_xlabel("time [s]")
         ax.grid(True, alpha=0.3)
     figure.axes[0].legend(loc="best", fontsize=8)
-    figure.suptitle(f"{title}: {runs.size:,} saved histories" if title else "")
+    words = (
+        f"{runs.size:,} saved histories; bands over the runs still flying, while {enough:,} or more"
+    )
+    figure.suptitle(f"{title}: {words}" if title else words)
     return _finish(figure, path)
