@@ -126,6 +126,21 @@ def test_one_process_and_a_two_worker_cluster_write_the_same_bytes(reference, tm
         assert (alone / name).read_bytes() == (cluster / name).read_bytes(), name
 
 
+def test_an_existing_scheduler_gets_the_chunks_and_the_same_bytes(reference, tmp_path, capsys):
+    """--scheduler: here a cluster in this process (its address inproc://...), so the test is
+    quick; a tcp:// address goes through the same client."""
+    distributed = pytest.importorskip("distributed")
+    out = tmp_path / "scheduled"
+    with distributed.LocalCluster(
+        n_workers=1, processes=False, dashboard_address=None, silence_logs=50
+    ) as cluster:
+        code, _, err = run(capsys, *BASE, "--histories", "7", "--no-plots", "--out", str(out),
+                           "--scheduler", cluster.scheduler_address)  # fmt: skip
+    assert code == 0, err
+    for name in ("summary.parquet", "histories.parquet"):
+        assert (reference[0] / name).read_bytes() == (out / name).read_bytes(), name
+
+
 def test_resume_after_an_interruption_flies_only_the_missing_chunks(
     reference, tmp_path, capsys, monkeypatch
 ):
