@@ -95,7 +95,7 @@ def test_zero_order_hold_holds_each_sample_until_the_next():
     t = [0.0, 0.499, 0.5, 0.99, 1.0, 1.999, 2.0, 50.0]
     # zero (the trim) before the first sample, half-open intervals, the last value held
     np.testing.assert_array_equal(s(t), [0, 0, 1, 1, -2, -2, 3, 3])
-    assert s.breakpoints_s == (0.5, 1.0, 2.0)
+    assert s.breakpoints_s.tolist() == [0.5, 1.0, 2.0]
     assert s.value_range == (-2.0, 3.0)
     np.testing.assert_array_equal((2 * s)(t), [0, 0, 2, 2, -4, -4, 6, 6])
 

@@ -60,7 +60,7 @@ def available() -> bool:
 
 def _digest(modules: list[types.ModuleType]) -> str:
     """A short hash of the source files of the compiled functions."""
-    sha = hashlib.sha256()
+    sha = hashlib.sha256(Path(__file__).read_bytes())  # the compile options live here
     for module in modules:
         sha.update(Path(str(module.__file__)).read_bytes())
     return sha.hexdigest()[:12]

@@ -377,9 +377,9 @@ class Sampled:
     __rmul__ = __mul__
 
     @property
-    def breakpoints_s(self) -> tuple[float, ...]:
-        """The sample times [s]: where the signal (or its slope) may change."""
-        return tuple(float(t) for t in self.time_s)
+    def breakpoints_s(self) -> NDArray[np.float64]:
+        """The sample times [s]: where the signal (or its slope) may change (read-only)."""
+        return self.time_s
 
     @property
     def is_zero(self) -> bool:

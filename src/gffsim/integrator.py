@@ -187,7 +187,8 @@ def path_loop(
     ground_m, min_airspeed_mps
         Stop limits: ground altitude [m] and airspeed floor [m/s].
     states, stages
-        Filled in: states ``(n + 1, 9)`` at the step ends, stage derivatives ``(n, 4, 9)``.
+        Filled in: states ``(n + 1, 9)`` at the step ends, stage derivatives ``(n, 4, 9)``;
+        or ``(1, 4, 9)`` to keep only the last step's (all a stop needs).
 
     Returns
     -------
@@ -223,12 +224,13 @@ def path_loop(
         )
         density = local_density(z[4])
         total = 0.0
+        kept = k % stages.shape[0]  # every step, or only the last (a one-step ring)
         for j in range(_STATES):
             states[k + 1, j] = z[j]
-            stages[k, 0, j] = k1[j]
-            stages[k, 1, j] = k2[j]
-            stages[k, 2, j] = k3[j]
-            stages[k, 3, j] = k4[j]
+            stages[kept, 0, j] = k1[j]
+            stages[kept, 1, j] = k2[j]
+            stages[kept, 2, j] = k3[j]
+            stages[kept, 3, j] = k4[j]
             total += z[j]
         if not math.isfinite(total):
             return k + 1, -1
@@ -511,6 +513,7 @@ def fly_path(
     *,
     compiled: bool,
     vehicle: tuple[bool, bool, bool] = (False, False, False),
+    every_stage: bool = True,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int, int]:
     """Fly one aircraft with :func:`path_loop`, compiled by numba or as plain Python.
 
@@ -524,16 +527,20 @@ def fly_path(
         Use the numba copy (:func:`gffsim._numba.compiled`).
     vehicle
         ``(servo, engine, burn_fuel)``: the subsystems flown.
+    every_stage
+        Keep the stage derivatives of every step (for output between step ends), or of the
+        last step only (output on the step ends only: a tenth of the memory traffic).
 
     Returns
     -------
     tuple
-        States ``(m + 1, 9)`` and stages ``(m, 4, 9)`` of the m steps flown, m, and the bit
+        States ``(m + 1, 9)`` and stages ``(m, 4, 9)`` (or ``(1, 4, 9)``, the last step's) of
+        the m steps flown, m, and the bit
         mask of the limits reached (-1 if the state stopped being finite).
     """
     steps = grid.size - 1
     states = np.empty((steps + 1, _STATES))
-    stages = np.empty((steps, 4, _STATES))
+    stages = np.empty((steps if every_stage else min(steps, 1), 4, _STATES))
     windy = wind is not None
     wind_array = np.ascontiguousarray(wind) if wind is not None else np.empty((0, 2))
     arguments = (
@@ -557,4 +564,8 @@ def fly_path(
     else:
         with np.errstate(all="ignore"):
             flown, fired = path_loop(*arguments)
-    return states[: flown + 1], stages[:flown], int(flown), int(fired)
+    if every_stage:
+        stages = stages[:flown]
+    elif flown > 0:  # the ring holds the step (flown - 1) % 1 = the last one
+        stages = stages[:1]
+    return states[: flown + 1], stages, int(flown), int(fired)

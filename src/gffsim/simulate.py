@@ -114,6 +114,7 @@ _EVALUATIONS_PER_STEP = 12.0
 SAMPLED_MAX_STEP_S = 0.01  # fixed Runge-Kutta step with a sampled input (see the docstring)
 _FIXED_STEP_TIME_CONSTANTS = 0.25  # and at most this many of the fastest time constants
 _EVALUATIONS_PER_RK4_STEP = 4.0
+_ON_GRID = 1e-9  # a sample within this many steps of a step end is taken at the step end
 
 
 @dataclass(frozen=True)
@@ -704,18 +705,25 @@ def simulate(
         events.append((f"fuel exhausted ({capacity:g} kg burned)", fuel_left))
 
     trajectory: Callable[[NDArray[np.float64]], NDArray[np.float64]]
+    n_samples = int(np.floor(duration_s * rate_hz * (1 + 1e-12))) + 1
+    sample_times = np.arange(n_samples) / rate_hz
     if steps_per_span is not None:
+        grid = _fixed_step_grid(edges, steps_per_span)
+        # with every output sample on a step end (and no sensor reading between), the loop
+        # keeps only the last step's stages, for a stop
+        every_stage = bool(parts.sensors) or not _on_grid(sample_times, grid)
         trajectory, stop_reason, stop_time = _integrate_compiled(
             aircraft,
             layout,
             (u_base[Input.ELEVATOR], power_base),
             (elevator_signal, power_signal),
-            _fixed_step_grid(edges, steps_per_span),
+            grid,
             (x0, float(u_base[Input.ELEVATOR]), float(u_base[Input.THRUST])),
             wind,
             events,
             duration_s,
             (ground_altitude_m, min_airspeed_mps),
+            every_stage=every_stage,
         )
     else:
         trajectory, stop_reason, stop_time = _integrate_adaptive(
@@ -729,8 +737,6 @@ def simulate(
             rtol,
             atol_all,
         )
-    n_samples = int(np.floor(duration_s * rate_hz * (1 + 1e-12))) + 1
-    sample_times = np.arange(n_samples) / rate_hz
     sample_times = sample_times[sample_times <= stop_time]
 
     def signals_at(time_s: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
@@ -900,24 +906,43 @@ class _FixedStepTrajectory:
     grid_s: NDArray[np.float64]  # (n + 1,) step ends
     states: NDArray[np.float64]  # (n + 1, m) states at the step ends
     stages: NDArray[np.float64]  # (n, 4, m) the four stage derivatives of each step
+    last_only: bool = False  # stages is (1, 4, m): the last step's; elsewhere step ends only
 
     def __call__(self, time_s: NDArray[np.float64]) -> NDArray[np.float64]:
         t = np.asarray(time_s, dtype=float)
-        count = self.stages.shape[0]
+        count = self.grid_s.size - 1
         index = np.clip(np.searchsorted(self.grid_s, t, side="right") - 1, 0, max(count - 1, 0))
-        out = self.states[index].copy()
         if count == 0:
-            return out
+            return self.states[index].copy()
         h = self.grid_s[index + 1] - self.grid_s[index]
         theta = (t - self.grid_s[index]) / h
+        if self.last_only:  # a time within 1e-9 of a step of a step end is that step end
+            ends = theta >= 1.0 - _ON_GRID
+            index, theta = np.where(ends, index + 1, index), np.where(ends, 0.0, theta)
+            theta[theta <= _ON_GRID] = 0.0
+        out = self.states[index].copy()
         inside = theta > 0
-        theta, h, k = theta[inside], h[inside], self.stages[index[inside]]
+        if self.last_only:
+            if np.any(index[inside] != count - 1):
+                raise RuntimeError("the continuous extension was asked between two step ends")
+            k = np.broadcast_to(self.stages[0], (int(inside.sum()), *self.stages.shape[1:]))
+        else:
+            k = self.stages[index[inside]]
+        theta, h = theta[inside], h[inside]
         b1 = theta - 1.5 * theta**2 + 2.0 / 3.0 * theta**3
         b23 = theta**2 - 2.0 / 3.0 * theta**3
         b4 = -0.5 * theta**2 + 2.0 / 3.0 * theta**3
         weights = np.stack((b1, b23, b23, b4), axis=-1) * h[:, None]  # (m, 4)
         out[inside] += np.einsum("ij,ijk->ik", weights, k)
         return out
+
+
+def _on_grid(time_s: NDArray[np.float64], grid_s: NDArray[np.float64]) -> bool:
+    """True when every time is within 1e-9 of a step of some step end."""
+    after = np.clip(np.searchsorted(grid_s, time_s), 1, grid_s.size - 1)
+    step = grid_s[after] - grid_s[after - 1]
+    gap = np.minimum(grid_s[after] - time_s, time_s - grid_s[after - 1])
+    return bool(np.all(np.abs(gap) <= _ON_GRID * step))
 
 
 def _stop_within_last_step(
@@ -949,6 +974,7 @@ def _integrate_compiled(
     events: list[_Event],
     duration_s: float,
     limits: tuple[float, float],
+    every_stage: bool = True,
 ) -> tuple[_FixedStepTrajectory, str, float]:
     """Classical RK4 of the vehicle in the compiled kernel (:func:`gffsim.integrator.
     fly_path`), on ``grid_s``, whose steps end on every input switch. The inputs at every
@@ -987,6 +1013,7 @@ def _integrate_compiled(
         *limits,
         compiled=_numba.available(),
         vehicle=vehicle,
+        every_stage=every_stage,
     )
     # the kernel's vehicle state keeps all nine; the layout only the subsystems flown
     columns = [*range(len(State)), *(6 + j for j in range(3) if vehicle[j])]
@@ -996,7 +1023,9 @@ def _integrate_compiled(
             f"the simulation diverged near t = {grid_s[flown]:.6g} s: a state became infinite "
             "or NaN (the model's figures are far outside a flying aircraft's)"
         )
-    trajectory = _FixedStepTrajectory(grid_s[: flown + 1], states, stages)
+    trajectory = _FixedStepTrajectory(
+        grid_s[: flown + 1], states, stages, last_only=not every_stage
+    )
     if fired == 0:
         return trajectory, COMPLETED, float(duration_s)
     # the kernel's limits are the events, in the same order (fuel last, when it burns)
