@@ -737,3 +737,16 @@ def test_fuel_exhaustion_stops_the_compiled_run_where_the_adaptive_one_stops(gff
         engine.fuel_flow_max_kgps - engine.fuel_flow_idle_kgps
     )
     assert fixed.stop_time_s == pytest.approx(0.01 / flow, rel=1e-9)
+
+
+def test_samples_on_the_step_ends_equal_those_of_the_continuous_extension(gff14, trim_40mps):
+    # at 100 Hz every sample is a step end (only the last step's stages are kept); at 300 Hz
+    # two samples in three come from the continuous extension of every step: the shared ones
+    # agree, and so does an early stop found inside the last step
+    on_ends = simulate(gff14, trim_40mps, 10.0, elevator=DOUBLET, rate_hz=100.0)
+    between = simulate(gff14, trim_40mps, 10.0, elevator=DOUBLET, rate_hz=300.0)
+    np.testing.assert_allclose(on_ends.states, between.states[::3], rtol=1e-13, atol=1e-13)
+    nose_up = step(math.radians(-4.0), 1.0)
+    a = simulate(gff14, trim_40mps, 30.0, elevator=nose_up, rate_hz=100.0)
+    b = simulate(gff14, trim_40mps, 30.0, elevator=nose_up, rate_hz=300.0)
+    assert a.stopped_early and a.stop_time_s == pytest.approx(b.stop_time_s, abs=1e-12)
