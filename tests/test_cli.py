@@ -1033,3 +1033,19 @@ def test_the_model_file_limits_are_the_ones_the_engine_and_servo_work_to(capsys,
     assert elevator.max() <= math.radians(10.0) + 1e-9
     assert elevator[-1] == pytest.approx(math.radians(10.0), abs=math.radians(0.01))
     assert table[-1, header.index("elevator_cmd_rad")] > math.radians(25.0)
+
+
+def test_simulate_method_adaptive_agrees_with_the_compiled_default(tmp_path):
+    import numpy as np
+
+    from gffsim.cli import main
+
+    outputs = {}
+    for method in ("rk4", "adaptive"):
+        out = tmp_path / f"{method}.csv"
+        args = ["simulate", "--airspeed", "40", "--altitude", "100", "--duration", "5"]
+        args += ["--maneuver", "doublet", "--out", str(out)]
+        assert main([*args, "--method", method]) == 0
+        outputs[method] = np.genfromtxt(out, delimiter=",", names=True)
+    difference = outputs["rk4"]["alpha_rad"] - outputs["adaptive"]["alpha_rad"]
+    assert np.ptp(outputs["rk4"]["alpha_rad"]) > 1e-3 and np.abs(difference).max() < 1e-6

@@ -561,6 +561,14 @@ def _with_options(options: list[Callable[[Any], Any]]) -> Callable[[F], F]:
 )
 @click.option("--plot", "plot_path", default=None, metavar="FILE.png", help="Also plot it here.")
 @click.option(
+    "--method",
+    type=click.Choice(["rk4", "adaptive"]),
+    default="rk4",
+    show_default=True,
+    help="rk4: fixed steps (at most 10 ms) in the compiled kernel; adaptive: DOP853 at "
+    "rtol 1e-9, the slower reference.",
+)
+@click.option(
     "--allow-early-stop",
     is_flag=True,
     help="Exit 0 when the run stops before its duration (ground, alpha or airspeed limit, fuel); "
@@ -620,6 +628,7 @@ def simulate_command(
     interpolation: str | None,
     out_path: str,
     plot_path: str | None,
+    method: str,
     allow_early_stop: bool,
     engine: bool,
     burn_fuel: bool,
@@ -723,6 +732,7 @@ def simulate_command(
             rate_hz=rate_hz,
             setup=setup,
             throttle_increment=throttle,
+            method=method,
         )
     with plan.writing() as staged:
         if csv_out is not None:
