@@ -9,7 +9,7 @@ with ``simulate`` at rtol 1e-12 to 1.25e-7 rad, and to 7e-9 rad after 5 s (the s
 0.068 rad); a 1 % change of C_mq, I_yy or the Oswald efficiency in JSBSim's copy moves alpha
 by 5e-5 to 3e-4 rad.
 
-Skipped when jsbsim is not installed (``pip install jsbsim``).
+Skipped when jsbsim is not installed (``pip install 'gffsim[jsbsim]'``).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import pytest
 from gffsim.aircraft import Aircraft
 
 pytest.importorskip(
-    "jsbsim", reason="jsbsim is not installed (pip install jsbsim): no JSBSim cross-check"
+    "jsbsim", reason="jsbsim is not installed (pip install 'gffsim[jsbsim]'): no JSBSim cross-check"
 )
 
 MODEL_FILE = Path(__file__).resolve().parents[1] / "benchmarks" / "jsbsim_model.py"
