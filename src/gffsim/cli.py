@@ -495,6 +495,45 @@ def _with_options(options: list[Callable[[Any], Any]]) -> Callable[[F], F]:
     return decorate
 
 
+INTERPOLATION_OPTION = click.option(
+    "--interpolation",
+    default=None,
+    type=click.Choice(["zoh", "linear"]),
+    help="With --maneuver file:CSV: zoh (the default) holds each sample until the next, as a "
+    "logged command does; linear interpolates between samples.",
+)
+
+
+def vehicle_options(turbulence_help: str) -> list[Callable[[Any], Any]]:
+    """The --engine, --burn-fuel, --actuator, --turbulence and --turbulence-ramp options."""
+    return [
+        click.option(
+            "--engine", is_flag=True, help="Engine spool dynamics (the model file's [engine])."
+        ),
+        click.option("--burn-fuel", is_flag=True, help="With --engine: mass falls as fuel burns."),
+        click.option(
+            "--actuator",
+            is_flag=True,
+            help="Elevator servo (the model file's [actuator]): limits, rate limit and lag; the "
+            "fixed steps are then at most 1/50 of its lag.",
+        ),
+        click.option(
+            "--turbulence",
+            default=None,
+            type=click.Choice(["light", "moderate", "severe"]),
+            help=turbulence_help,
+        ),
+        click.option(
+            "--turbulence-ramp",
+            "turbulence_ramp_s",
+            cls=_Deferred,
+            resolve=_turbulence_ramp_option,
+            default=None,
+            metavar="S",
+        ),
+    ]
+
+
 @cli.command("simulate", short_help="Simulate from trim with inputs; write a CSV.")
 @_flight_condition
 @click.option(
@@ -549,13 +588,7 @@ def _with_options(options: list[Callable[[Any], Any]]) -> Callable[[F], F]:
         2.0,
     )
 )
-@click.option(
-    "--interpolation",
-    default=None,
-    type=click.Choice(["zoh", "linear"]),
-    help="With --maneuver file:CSV: zoh (the default) holds each sample until the next, as a "
-    "logged command does; linear interpolates between samples.",
-)
+@INTERPOLATION_OPTION
 @click.option(
     "--out", "out_path", required=True, metavar="FILE.csv", help="CSV of the time history."
 )
@@ -574,23 +607,7 @@ def _with_options(options: list[Callable[[Any], Any]]) -> Callable[[F], F]:
     help="Exit 0 when the run stops before its duration (ground, alpha or airspeed limit, fuel); "
     "without it such a run exits 1. The output up to the stop is written either way.",
 )
-@click.option("--engine", is_flag=True, help="Engine spool dynamics (the model file's [engine]).")
-@click.option("--burn-fuel", is_flag=True, help="With --engine: mass falls as fuel burns.")
-@click.option("--actuator", is_flag=True, help="Elevator servo: limits, rate limit and lag.")
-@click.option(
-    "--turbulence",
-    default=None,
-    type=click.Choice(["light", "moderate", "severe"]),
-    help="Dryden turbulence (MIL-F-8785C, low altitude).",
-)
-@click.option(
-    "--turbulence-ramp",
-    "turbulence_ramp_s",
-    cls=_Deferred,
-    resolve=_turbulence_ramp_option,
-    default=None,
-    metavar="S",
-)
+@_with_options(vehicle_options("Dryden turbulence (MIL-F-8785C, low altitude)."))
 @click.option(
     "--gust",
     "gusts",

@@ -35,17 +35,17 @@ import click
 from gffsim.cli import (
     _FILE_PREFIX,
     _MANOEUVRES,
+    INTERPOLATION_OPTION,
     MAX_DURATION_S,
     MAX_ELEVATOR_AMPLITUDE_DEG,
     _check_start,
-    _Deferred,
     _flight_condition,
     _flight_test_setup,
     _input_options,
     _read_maneuver_file,
-    _turbulence_ramp_option,
     _with_options,
     load_aircraft,
+    vehicle_options,
 )
 from gffsim.cli_common import FiniteFloat, OutputPlan
 from gffsim.errors import InputError, NoSolutionError, shown
@@ -414,34 +414,9 @@ def _elevator_amplitude() -> Callable[[Any], Any]:
         2.0,
     )
 )
-@click.option(
-    "--interpolation",
-    default=None,
-    type=click.Choice(["zoh", "linear"]),
-    help="With --maneuver file:CSV: zoh (the default) holds each sample until the next; "
-    "linear interpolates between samples.",
-)
-@click.option("--engine", is_flag=True, help="Engine spool dynamics (the model file's [engine]).")
-@click.option("--burn-fuel", is_flag=True, help="With --engine: mass falls as fuel burns.")
-@click.option(
-    "--actuator",
-    is_flag=True,
-    help="Elevator servo (the model file's [actuator]): limits, rate limit and lag; the steps "
-    "are then at most 1/50 of its lag.",
-)
-@click.option(
-    "--turbulence",
-    default=None,
-    type=click.Choice(["light", "moderate", "severe"]),
-    help="Dryden turbulence (MIL-F-8785C, low altitude), each run with its own seed.",
-)
-@click.option(
-    "--turbulence-ramp",
-    "turbulence_ramp_s",
-    cls=_Deferred,
-    resolve=_turbulence_ramp_option,
-    default=None,
-    metavar="S",
+@INTERPOLATION_OPTION
+@_with_options(
+    vehicle_options("Dryden turbulence (MIL-F-8785C, low altitude), each run with its own seed.")
 )
 @click.option(
     "--runs",
