@@ -83,7 +83,13 @@ def main() -> None:
     tight = simulate(aircraft, trimmed, 10.0, elevator=hold, rtol=1e-12, atol=1e-14)
     replay_error = float(np.abs(replay().alpha_rad[:1001] - tight.alpha_rad).max())
     restart_start = time.perf_counter()
-    simulate(aircraft, trimmed, 60.0, elevator=PiecewiseConstant(tuple(t), tuple(logged)))
+    simulate(
+        aircraft,
+        trimmed,
+        60.0,
+        elevator=PiecewiseConstant(tuple(t), tuple(logged)),
+        method="adaptive",
+    )
     restart = time.perf_counter() - restart_start
 
     print("replay of 60 s of a 100 Hz elevator (6000 samples, zero-order hold)")
