@@ -258,3 +258,75 @@ def test_turbulent_chunks_stay_within_the_generator_bound(gff, monkeypatch):
     cut = simulate_batch(gff, [t] * 5, 2.0, turbulence="moderate", seeds=seeds, histories=5)
     np.testing.assert_array_equal(cut.histories, whole.histories)
     assert np.ptp(whole.history("air_alpha_rad")[0]) > 1e-4  # there is turbulence
+
+
+def test_a_start_outside_the_limits_is_refused_naming_the_aircraft(gff):
+    t = trim(gff, 40.0, 100.0)
+    with pytest.raises(InputError, match=r"aircraft 0 starts outside its limits: ground contact"):
+        simulate_batch(gff, [t, t], 2.0, ground_altitude_m=150.0)
+    slow = np.array([t.state, t.state])
+    slow[1, 0] = 4.0
+    with pytest.raises(InputError, match=r"aircraft 1 starts outside its limits: airspeed"):
+        simulate_batch(gff, slow, 2.0, base_inputs=t.inputs)
+
+
+def test_one_state_as_a_list_is_one_aircraft(gff):
+    t = trim(gff, 40.0, 100.0)
+    result = simulate_batch(gff, list(t.state), 1.0, base_inputs=list(t.inputs))
+    assert result.count == 1
+
+
+def test_outputs_at_a_switch_take_the_input_after_it_as_simulate_does(gff):
+    # the pitch acceleration jumps with the elevator: at t = 1.0, 1.5 and 2.0 s the sample is
+    # the one after the switch, as simulate's (and the adaptive batch's) samples are
+    from gffsim.dynamics.longitudinal import observations
+
+    t = trim(gff, 40.0, 100.0)
+    doublet2 = doublet(math.radians(2.0), 1.0, 0.5)
+    run = simulate(gff, t, 4.0, elevator=doublet2)
+    expected = observations(run.states, run.inputs, gff)["pitch_accel_radps2"]
+    result = simulate_batch(gff, t, 4.0, elevator=doublet2, histories=1)
+    np.testing.assert_allclose(result.history("pitch_accel_radps2")[0], expected, atol=1e-9)
+    assert result.reductions["pitch_accel_radps2_max"][0] == pytest.approx(expected.max(), abs=1e-9)
+
+
+def test_a_stopped_flight_reports_its_state_at_the_stop(gff):
+    t = trim(gff, 40.0, 100.0)
+    nose_up = step(math.radians(-4.0), 1.0)
+    for backend in ("numpy", *(("numba",) if _numba.available() else ())):
+        result = simulate_batch(gff, t, 30.0, elevator=nose_up, histories=1, backend=backend)
+        stop = result.stop_time_s[0]
+        # the peak alpha is the limit's (not a step beyond it), and so is the final state's
+        assert abs(result.reductions["air_alpha_rad_max"][0] - gff.alpha_max_rad) < 1e-4
+        assert abs(result.final_states[0, 1] - gff.alpha_max_rad) < 1e-4
+        flown = result.history_time_s[np.isfinite(result.histories[0, :, 0])]
+        assert flown[-1] <= stop < flown[-1] + 0.01
+
+
+def test_the_step_is_capped_by_the_airframe_time_constants(gff):
+    # at 80 m/s the pitch damping is twice as fast: a 50 ms step would cost 1e-5 rad in alpha
+    t = trim(gff, 80.0, 100.0)
+    result = simulate_batch(gff, t, 2.0, step_s=0.05)
+    assert np.diff(result.grid_s).max() < 0.05
+
+
+@pytest.mark.parametrize(
+    ("keywords", "words"),
+    [
+        ({"turbulence": "light", "seeds": [1.5, 2.5]}, "seeds must be whole numbers"),
+        ({"seeds": [1, 2]}, "seeds are the turbulence's"),
+        ({"elevator": np.zeros(3)}, "elevator must be a manoeuvre"),
+        ({"histories": 2.0}, "histories"),
+    ],
+)
+def test_more_bad_arguments_are_named(gff, keywords, words):
+    t = trim(gff, 40.0, 100.0)
+    with pytest.raises(InputError, match=words):
+        simulate_batch(gff, [t, t], 2.0, **keywords)
+
+
+def test_the_adaptive_option_bounds_its_histories_before_the_work(gff):
+    # 9e6 samples of 12 outputs for 3 aircraft: 2.6 GB, refused before anything is flown
+    t = trim(gff, 40.0, 100.0)
+    with pytest.raises(InputError, match="GiB"):
+        simulate_batch([gff] * 3, [t] * 3, 900.0, step_s=1e-4, histories=3, method="adaptive")

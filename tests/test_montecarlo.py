@@ -363,13 +363,13 @@ def test_a_run_that_meets_the_ground_keeps_its_history_up_to_the_stop(gff14):
     n = int(chunk.history_length[0])
     kept = chunk.histories[0, :n]
     assert np.all(np.isfinite(kept))
-    # the last kept sample is the end of the step in which the ground was met (the stop time
-    # is located inside it), and the summary's peaks are those of the same step ends
-    assert stop <= chunk.history_time_s[n - 1] < stop + 0.01
+    # the last kept sample is the last step end before the ground (the stop is inside the
+    # next step), and the summary's extremes include the state at the stop: on the ground
+    assert chunk.history_time_s[n - 1] <= stop < chunk.history_time_s[n - 1] + 0.01
     altitude = kept[:, OUTPUT_NAMES.index("altitude_m")]
-    assert altitude[-1] < 0.0 < altitude[-2]
-    assert chunk.columns["altitude_min_m"][0] == altitude.min()
-    assert chunk.columns["alpha_max_rad"][0] == kept[:, OUTPUT_NAMES.index("alpha_rad")].max()
+    assert altitude[-1] > 0.0
+    assert abs(chunk.columns["altitude_min_m"][0]) < 1e-3
+    assert chunk.columns["alpha_max_rad"][0] >= kept[:, OUTPUT_NAMES.index("alpha_rad")].max()
 
 
 def test_the_engine_servo_and_fuel_fly_as_in_simulate(gff14, trim_40mps):

@@ -28,6 +28,7 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.atmosphere", "_density", False),
     ("gffsim.atmosphere", "_density_expansion", False),
     ("gffsim.actuators", "servo_rate", False),
+    ("gffsim.propulsion", "commanded_thrust", False),
     ("gffsim.propulsion", "spool_rate", False),
     ("gffsim.propulsion", "fuel_flow", False),
     ("gffsim.dynamics.kernel", "air_relative", False),
@@ -43,6 +44,8 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.dynamics.kernel", "vehicle_rates", False),
     ("gffsim.dynamics.kernel", "rk4_step", False),
     ("gffsim.integrator", "_extremes", False),
+    ("gffsim.integrator", "_between", False),
+    ("gffsim.integrator", "_between3", False),
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
 )

@@ -152,10 +152,10 @@ def _density_expansion(altitude_m: Any) -> Any:
 
     For the integrator's stages: within a step the altitude moves by centimetres, and
     rho(h + d) = rho(h) exp(a d + b d^2 / 2) ~ rho (1 + a d + (a^2 + b) d^2 / 2) with an error of
-    order (a d)^3, 1e-15 for a metre (a is 1e-4/m). From eqs 23 and 33a/b: in the troposphere
-    ln(rho) = n ln(T) + const with n = -g0 / (L R) - 1, so d ln(rho)/dH = n L / T and
-    d2 ln(rho)/dH2 = -n L^2 / T^2; above it d ln(rho)/dH = -g0 / (R T_11). With dH/dh =
-    (r0 / (r0 + h))^2 (eq 18) and d2H/dh2 = -2 r0^2 / (r0 + h)^3.
+    order (a d)^3 (a is 1e-4/m): 6e-14 for a metre, 4e-16 for the 5 cm of a 10 ms step. From
+    eqs 23 and 33a/b: in the troposphere ln(rho) = n ln(T) + const with n = -g0 / (L R) - 1,
+    so d ln(rho)/dH = n L / T and d2 ln(rho)/dH2 = -n L^2 / T^2; above it d ln(rho)/dH =
+    -g0 / (R T_11). With dH/dh = (r0 / (r0 + h))^2 (eq 18) and d2H/dh2 = -2 r0^2 / (r0 + h)^3.
     """
     geopotential = _geopotential(altitude_m)
     below = geopotential < TROPOPAUSE_GEOPOTENTIAL_M

@@ -6,7 +6,8 @@ and turbulence, through the same manoeuvre, in one compiled kernel parallel over
 numbers). It keeps per aircraft only what a Monte Carlo needs: the peak and minimum of every
 output of the observation model (:data:`OUTPUT_NAMES`), the final state, why and when the flight
 stopped, and full time histories for the aircraft that ask for them. Memory so stays bounded:
-about 300 bytes per aircraft, plus the histories, plus the turbulence of one chunk of aircraft.
+about 1 kB per aircraft (its parameters, start, reductions and final state), plus the
+histories, plus the turbulence of one chunk of aircraft.
 
 The grid is shared: fixed steps of at most ``step_s`` that end on every switch of the
 manoeuvre, as in :func:`gffsim.simulate.simulate` for a sampled input. At 10 ms steps the
@@ -26,16 +27,28 @@ from numpy.typing import ArrayLike, NDArray
 
 from gffsim import _numba
 from gffsim.aircraft.model import Aircraft
+from gffsim.atmosphere import _density
 from gffsim.dynamics.kernel import (
     OUTPUT_NAMES,
     OUTPUT_UNITS,
+    P_AREA,
+    P_CD0,
+    P_CHORD,
+    P_CL_ALPHA,
+    P_CM_ALPHA,
+    P_CM_Q,
+    P_INERTIA,
+    P_MASS,
     P_SERVO_TAU,
+    P_SPOOL_DOWN,
     P_SPOOL_UP,
     P_THRUST_IDLE,
     P_THRUST_MAX,
     STOP_REASONS,
     VEHICLE_STATES,
     kernel_parameters,
+    limit_margins,
+    still_air,
 )
 from gffsim.errors import InputError
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
@@ -167,6 +180,38 @@ def _parameters(aircraft: Aircraft | Sequence[Aircraft]) -> NDArray[np.float64]:
     return np.vstack(rows)
 
 
+def _start_count(start: TrimResult | Sequence[TrimResult] | ArrayLike) -> int:
+    """How many starts: one trim, a sequence of trims, or rows of states (a flat 6 is one)."""
+    if isinstance(start, TrimResult):
+        return 1
+    if isinstance(start, Sequence) and start and isinstance(start[0], TrimResult):
+        return len(start)
+    try:
+        return int(np.atleast_2d(np.asarray(start, dtype=float)).shape[0])
+    except (TypeError, ValueError):
+        raise InputError(
+            "start must be a TrimResult, a sequence of them, or states of shape (N, 6)"
+        ) from None
+
+
+def _check_limits_at_start(
+    params: NDArray[np.float64],
+    states: NDArray[np.float64],
+    ground_m: float,
+    min_airspeed_mps: float,
+) -> None:
+    """Refuse a start outside a stop limit (as simulate does), naming the aircraft."""
+    z = tuple(states[:, j] for j in range(6))
+    margins = limit_margins(z, still_air(z[0], z[1]), ground_m, min_airspeed_mps, False, params.T)
+    for j, margin in enumerate(margins[:4]):
+        outside = np.flatnonzero(np.asarray(margin) <= 0)
+        if outside.size:
+            raise InputError(
+                f"aircraft {int(outside[0])} starts outside its limits: {STOP_REASONS[j + 1]} "
+                f"({outside.size} of {states.shape[0]} aircraft)"
+            )
+
+
 def _starts(
     start: TrimResult | Sequence[TrimResult] | ArrayLike,
     base_inputs: ArrayLike | None,
@@ -199,11 +244,16 @@ def _starts(
 
 
 def _history_rows(histories: int | Sequence[int], count: int) -> NDArray[np.int64]:
+    if isinstance(histories, bool) or isinstance(histories, float | np.floating):
+        raise InputError(f"histories = {histories!r} must be a count or a sequence of indices")
     if isinstance(histories, int | np.integer):
         if not 0 <= histories <= count:
             raise InputError(f"histories = {histories} must be 0 to the number of aircraft {count}")
         return np.arange(int(histories), dtype=np.int64)
-    rows = np.asarray(histories, dtype=np.int64).reshape(-1)
+    given = np.asarray(histories).reshape(-1)
+    if given.size and not np.issubdtype(given.dtype, np.integer):
+        raise InputError("histories must be a count or a sequence of whole aircraft indices")
+    rows = given.astype(np.int64)
     if rows.size and (rows.min() < 0 or rows.max() >= count or np.unique(rows).size != rows.size):
         raise InputError(f"histories must be distinct aircraft indices 0 to {count - 1}")
     return rows
@@ -304,8 +354,16 @@ def simulate_batch(
         For a duration, step or count outside its range, inputs of the wrong shape, or
         histories that would need more than 2 GiB.
     """
-    if not (math.isfinite(duration_s) and duration_s > 0):
-        raise InputError(f"duration_s = {duration_s:g} must be a positive number")
+    if not (isinstance(duration_s, int | float) and math.isfinite(duration_s) and duration_s > 0):
+        raise InputError(f"duration_s = {duration_s!r} must be a positive number [s]")
+    for name, signal in (("elevator", elevator), ("thrust", thrust), ("throttle", throttle)):
+        if signal is not None and not isinstance(signal, PiecewiseConstant | Sampled):
+            raise InputError(
+                f"{name} must be a manoeuvre (gffsim.doublet, step, ...) or gffsim.Sampled, "
+                f"not {type(signal).__name__}"
+            )
+    if seeds is not None and turbulence is None:
+        raise InputError("seeds are the turbulence's: give turbulence too, or no seeds")
     low, high = STEP_RANGE_S
     if not (math.isfinite(step_s) and low <= step_s <= high):
         raise InputError(f"step_s = {step_s:g} is outside {low:g} to {high:g} s")
@@ -322,16 +380,15 @@ def simulate_batch(
         raise InputError("method 'adaptive' flies still air only (simulate flies turbulence)")
     params = _parameters(aircraft)
     count = params.shape[0]
-    if isinstance(start, Sequence) and not isinstance(start, str) and count == 1:
-        count = len(start)
-    elif not isinstance(start, TrimResult | Sequence) and count == 1:
-        count = int(np.atleast_2d(np.asarray(start, dtype=float)).shape[0])
+    if count == 1:
+        count = _start_count(start)
     if count > MAX_AIRCRAFT:
         raise InputError(f"{count} aircraft: the limit per call is {MAX_AIRCRAFT}")
     if params.shape[0] not in (1, count):
         raise InputError(f"{params.shape[0]} aircraft but {count} starts")
     params = np.ascontiguousarray(np.broadcast_to(params, (count, params.shape[1])))
     states, base = _starts(start, base_inputs, count)
+    _check_limits_at_start(params, states, float(ground_altitude_m), float(min_airspeed_mps))
 
     if burn_fuel and not engine:
         raise InputError("burn_fuel needs engine=True")
@@ -342,11 +399,29 @@ def simulate_batch(
     for flag, first, name in ((engine, P_SPOOL_UP, "engine"), (actuator, P_SERVO_TAU, "actuator")):
         if flag and not np.all(np.isfinite(params[:, first])):
             raise InputError(f"{name}=True: the aircraft has no [{name}] table")
+    step_s = min(step_s, _airframe_step_limit(params, states))
     if actuator:  # the servo's limits are kinks: steps of at most 1/50 of its lag (simulate's)
         step_s = min(step_s, SERVO_STEP_LAGS * float(np.min(params[:, P_SERVO_TAU])))
+    if engine:  # and a quarter of the spool's time constants, as simulate
+        spool = np.minimum(params[:, P_SPOOL_UP], params[:, P_SPOOL_DOWN])
+        step_s = min(step_s, AIRFRAME_STEP_TIME_CONSTANTS * float(np.min(spool)))
     elevator_signal = elevator if elevator is not None else zero()
     power = throttle if engine else thrust
     thrust_signal = power if power is not None else zero()
+    switches = np.union1d(elevator_signal.breakpoints_s, thrust_signal.breakpoints_s)
+    inner = switches[(switches > 0) & (switches < duration_s)]
+    if duration_s / step_s + inner.size > MAX_GRID_STEPS:
+        raise InputError(
+            f"duration_s / step_s = {duration_s / step_s:.3g} steps; the limit is "
+            f"{MAX_GRID_STEPS:.3g}"
+        )
+    rows = _history_rows(histories, count)
+    most_points = (math.ceil(duration_s / step_s) + inner.size) // int(history_every) + 1
+    if rows.size * most_points * len(OUTPUT_NAMES) * 8.0 > MAX_HISTORY_BYTES:
+        raise InputError(
+            f"{rows.size} histories of {most_points} samples need more than "
+            f"{MAX_HISTORY_BYTES / 2**30:g} GiB: save fewer or raise history_every"
+        )
     if method == "adaptive":
         return _adaptive(
             aircraft,
@@ -356,7 +431,7 @@ def simulate_batch(
             (elevator_signal, thrust_signal),
             (engine, actuator, burn_fuel),
             step_s,
-            _history_rows(histories, count),
+            rows,
             int(history_every),
             (min_airspeed_mps, ground_altitude_m),
         )
@@ -372,13 +447,6 @@ def simulate_batch(
                 f"{idle[row]:g} to {most[row]:g} N"
             )
         base = np.column_stack((base[:, 0], (base[:, 1] - idle) / (most - idle)))
-    switches = np.union1d(elevator_signal.breakpoints_s, thrust_signal.breakpoints_s)
-    inner = switches[(switches > 0) & (switches < duration_s)]
-    if duration_s / step_s + inner.size > MAX_GRID_STEPS:
-        raise InputError(
-            f"duration_s / step_s = {duration_s / step_s:.3g} steps; the limit is "
-            f"{MAX_GRID_STEPS:.3g}"
-        )
     grid = step_grid(np.concatenate(([0.0], inner, [float(duration_s)])), step_s)
     steps = grid.size - 1
     commands = np.empty((1, steps, 3, 2))
@@ -386,13 +454,7 @@ def simulate_batch(
         commands[0, :, s, 0] = elevator_signal(times)
         commands[0, :, s, 1] = thrust_signal(times)
 
-    rows = _history_rows(histories, count)
     history_points = steps // int(history_every) + 1
-    if rows.size * history_points * len(OUTPUT_NAMES) * 8.0 > MAX_HISTORY_BYTES:
-        raise InputError(
-            f"{rows.size} histories of {history_points} samples need more than "
-            f"{MAX_HISTORY_BYTES / 2**30:g} GiB: save fewer or raise history_every"
-        )
     slot = np.full(count, -1, dtype=np.int64)
     slot[rows] = np.arange(rows.size)
     history_store = np.full((rows.size, history_points, len(OUTPUT_NAMES)), np.nan)
@@ -402,9 +464,14 @@ def simulate_batch(
     if windy:
         if seeds is None:
             raise InputError("turbulence needs a seed per aircraft (seeds)")
-        seed_array = np.asarray(seeds, dtype=np.int64).reshape(-1)
+        given = np.asarray(seeds).reshape(-1)
+        if given.size and not np.issubdtype(given.dtype, np.integer):
+            raise InputError("seeds must be whole numbers, one per aircraft")
+        seed_array = given.astype(np.int64)
         if seed_array.size != count:
             raise InputError(f"seeds has {seed_array.size} entries for {count} aircraft")
+        if np.any(seed_array < 0):
+            raise InputError("seeds must be 0 or more")
 
     reductions = np.empty((count, 2 * len(OUTPUT_NAMES)))
     final = np.empty((count, VEHICLE_STATES))
@@ -572,3 +639,30 @@ def _adaptive(
         history_time_s=history_time,
         histories=histories,
     )
+
+
+AIRFRAME_STEP_TIME_CONSTANTS = 0.25
+"""Fixed steps of at most this many of the fastest time constant (as simulate's)."""
+
+
+def _airframe_step_limit(params: NDArray[np.float64], states: NDArray[np.float64]) -> float:
+    """A quarter of the fastest airframe time constant over the batch, at the starts [s].
+
+    The rates are those of the linear model's dimensional derivatives (Etkin & Reid, Dynamics
+    of Flight, ch. 7): pitch damping M_q, pitch stiffness sqrt(M_alpha), Z_alpha / V and X_V,
+    the same as :func:`gffsim.simulate.simulate` caps its step with.
+    """
+    p = params.T
+    speed = states[:, 0]
+    with np.errstate(all="ignore"):
+        q_bar_s = 0.5 * _density(states[:, 4]) * speed**2 * p[P_AREA]
+        rates = np.stack(
+            (
+                q_bar_s * p[P_CHORD] ** 2 * np.abs(p[P_CM_Q]) / (2 * speed * p[P_INERTIA]),
+                np.sqrt(q_bar_s * p[P_CHORD] * np.abs(p[P_CM_ALPHA]) / p[P_INERTIA]),
+                q_bar_s * np.abs(p[P_CL_ALPHA]) / (p[P_MASS] * speed),
+                2 * q_bar_s * p[P_CD0] / (p[P_MASS] * speed),
+            )
+        )
+    fastest = float(np.nanmax(rates))
+    return AIRFRAME_STEP_TIME_CONSTANTS / fastest if fastest > 0 else math.inf

@@ -150,6 +150,26 @@ def _extremes(high: Any, low: Any, y: Any) -> Any:
     )
 
 
+def _between(a: Any, b: Any, share: Any) -> Any:
+    """a + share (b - a), element by element, for nine-element tuples."""
+    return (
+        a[0] + share * (b[0] - a[0]),
+        a[1] + share * (b[1] - a[1]),
+        a[2] + share * (b[2] - a[2]),
+        a[3] + share * (b[3] - a[3]),
+        a[4] + share * (b[4] - a[4]),
+        a[5] + share * (b[5] - a[5]),
+        a[6] + share * (b[6] - a[6]),
+        a[7] + share * (b[7] - a[7]),
+        a[8] + share * (b[8] - a[8]),
+    )
+
+
+def _between3(a: Any, b: Any, share: Any) -> Any:
+    """a + share (b - a)."""
+    return a + share * (b - a)
+
+
 def path_loop(
     p: Any,
     z0: Any,
@@ -360,16 +380,8 @@ def batch_loop(
                 code = DIVERGED
                 t_stop = grid[k]
                 break
-            z = z_new
-            density = local_density(z[4])
-            air = flow(z, gust_u[2], gust_w[2], windy)
-            acting = applied(z, elevator[2], power[2], servo, engine)
-            y = observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p)
-            high, low = _extremes(high, low, y)
-            if row >= 0 and (k + 1) % every == 0:
-                for j in range(_OUTPUTS):
-                    histories[row, (k + 1) // every, j] = y[j]
-            margins = limit_margins(z, air, ground_m, min_airspeed_mps, burn, p)
+            air = flow(z_new, gust_u[2], gust_w[2], windy)
+            margins = limit_margins(z_new, air, ground_m, min_airspeed_mps, burn, p)
             for j in range(_LIMITS):
                 if margins[j] <= 0.0:
                     # where the margin, linear over the step, crosses zero
@@ -377,8 +389,27 @@ def batch_loop(
                     if code == 0 or t_cross < t_stop:
                         code = j + 1
                         t_stop = t_cross
+            # the inputs at the step end: the next step's first (after a switch there)
+            elevator_end, power_end = elevator[2], power[2]
+            if k + 1 < n:
+                elevator_end = elevator_base + commands[c, k + 1, 0, 0]
+                power_end = power_base + commands[c, k + 1, 0, 1]
+            if code != 0:  # the flight ends inside the step: the state there, linearly
+                share = (t_stop - grid[k]) / step
+                z_new = _between(z, z_new, share)
+                gust_at_stop = _between3(gust_u[0], gust_u[2], share)
+                air = flow(z_new, gust_at_stop, _between3(gust_w[0], gust_w[2], share), windy)
+                elevator_end, power_end = elevator[2], power[2]
+            z = z_new
+            density = local_density(z[4])
+            acting = applied(z, elevator_end, power_end, servo, engine)
+            y = observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p)
+            high, low = _extremes(high, low, y)
             if code != 0:
                 break
+            if row >= 0 and (k + 1) % every == 0:
+                for j in range(_OUTPUTS):
+                    histories[row, (k + 1) // every, j] = y[j]
             before = margins
         for j in range(_OUTPUTS):
             reductions[i, j] = high[j]
@@ -475,24 +506,42 @@ def batch_loop_numpy(
             diverged = active & ~finite
             code[diverged], t_stop[diverged] = DIVERGED, grid[k]
             active &= finite
-            z = tuple(np.where(active, new, old) for new, old in zip(z_new, z, strict=True))
-            density = local_density(z[4])
-            air = flow(z, gust_u[2], gust_w[2], windy)
-            acting = applied(z, elevator[2], power[2], servo, engine)
-            y = stacked(observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p))
-            highest = np.where(active & (y > highest), y, highest)
-            lowest = np.where(active & (y < lowest), y, lowest)
-            if rows.size and (k + 1) % every == 0:
-                keep = rows[active[rows]]
-                histories[slot[keep], (k + 1) // every, :] = y[:, keep].T
-            margins = stacked(limit_margins(z, air, ground_m, min_airspeed_mps, burn, p))
+            air = flow(z_new, gust_u[2], gust_w[2], windy)
+            margins = stacked(limit_margins(z_new, air, ground_m, min_airspeed_mps, burn, p))
             crossed = active & (margins <= 0.0)  # (5, N)
             t_cross = np.where(crossed, grid[k] + step * before / (before - margins), np.inf)
             first = np.argmin(t_cross, axis=0)
             stopping = crossed.any(axis=0)
             code[stopping] = first[stopping] + 1
             t_stop[stopping] = t_cross[first[stopping], np.flatnonzero(stopping)]
+            # the inputs at the step end: the next step's first (after a switch there)
+            if k + 1 < n:
+                elevator_end = elevator_base + pick(commands, k + 1, 0, 0)
+                power_end = power_base + pick(commands, k + 1, 0, 1)
+            else:
+                elevator_end, power_end = elevator[2], power[2]
+            if stopping.any():  # those flights end inside the step: the state there, linearly
+                share = np.where(stopping, (t_stop - grid[k]) / step, 1.0)
+                z_new = tuple(
+                    np.where(stopping, old + share * (new - old), new)
+                    for new, old in zip(z_new, z, strict=True)
+                )
+                gusts = [
+                    np.where(stopping, g[0] + share * (g[2] - g[0]), g[2]) for g in (gust_u, gust_w)
+                ]
+                air = flow(z_new, gusts[0], gusts[1], windy)
+                elevator_end = np.where(stopping, elevator[2], elevator_end)
+                power_end = np.where(stopping, power[2], power_end)
+            z = tuple(np.where(active, new, old) for new, old in zip(z_new, z, strict=True))
+            density = local_density(z[4])
+            acting = applied(z, elevator_end, power_end, servo, engine)
+            y = stacked(observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p))
+            highest = np.where(active & (y > highest), y, highest)
+            lowest = np.where(active & (y < lowest), y, lowest)
             active &= ~stopping
+            if rows.size and (k + 1) % every == 0:
+                keep = rows[active[rows]]
+                histories[slot[keep], (k + 1) // every, :] = y[:, keep].T
             before = margins
     reductions[:, :_OUTPUTS] = highest.T
     reductions[:, _OUTPUTS:] = lowest.T

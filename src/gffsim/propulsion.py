@@ -97,8 +97,14 @@ class Engine:
         thrust_idle_N, thrust_max_N
             The aircraft's idle and maximum thrust [N].
         """
-        tau = np.minimum(np.maximum(throttle, 0.0), 1.0)  # clip (np.clip is slow on scalars)
-        return np.asarray(thrust_idle_N + tau * (np.subtract(thrust_max_N, thrust_idle_N)))
+        return np.asarray(
+            commanded_thrust(
+                np.asarray(throttle, dtype=float),
+                np.asarray(thrust_idle_N, dtype=float),
+                np.asarray(thrust_max_N, dtype=float),
+            ),
+            dtype=float,
+        )
 
     def throttle_for_thrust(
         self, thrust_N: float, thrust_idle_N: float, thrust_max_N: float
@@ -181,6 +187,25 @@ class Engine:
         )
 
 
+def commanded_thrust(throttle: Any, thrust_idle_N: Any, thrust_max_N: Any) -> Any:
+    """T_cmd = T_idle + clip(throttle, 0, 1) (T_max - T_idle) [N], for floats or arrays.
+
+    Parameters
+    ----------
+    throttle
+        Throttle [-], 0 idle to 1 maximum (clipped).
+    thrust_idle_N, thrust_max_N
+        Idle and maximum thrust [N].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The commanded thrust [N].
+    """
+    clipped = np.minimum(np.maximum(throttle, 0.0), 1.0)  # np.clip is slow on scalars
+    return thrust_idle_N + clipped * (thrust_max_N - thrust_idle_N)
+
+
 def spool_rate(
     thrust_N: Any,
     throttle: Any,
@@ -215,8 +240,7 @@ def spool_rate(
     float or numpy.ndarray
         dT/dt [N/s].
     """
-    clipped = np.minimum(np.maximum(throttle, 0.0), 1.0)  # np.clip is slow on scalars
-    error = thrust_idle_N + clipped * (thrust_max_N - thrust_idle_N) - thrust_N
+    error = commanded_thrust(throttle, thrust_idle_N, thrust_max_N) - thrust_N
     rising = error >= 0.0
     tau = rising * spool_up_s + (rising == 0) * spool_down_s
     return np.minimum(np.maximum(error / tau, -rate_limit_Nps), rate_limit_Nps)

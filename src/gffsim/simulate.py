@@ -61,11 +61,11 @@ from scipy.integrate import solve_ivp
 
 from gffsim.aircraft.model import Aircraft
 from gffsim.atmosphere import density_kgpm3
-from gffsim.dynamics.kernel import air_relative
+from gffsim.dynamics.kernel import ALPHA_TOLERANCE_RAD, GROUND_TOLERANCE_M, air_relative
 from gffsim.dynamics.longitudinal import INPUT_NAMES, STATE_NAMES, Input, State, kernel_row
 from gffsim.errors import InputError, NoSolutionError, shown
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
-from gffsim.integrator import SERVO_STEP_LAGS
+from gffsim.integrator import SERVO_STEP_LAGS, step_grid
 from gffsim.markdown import markdown_cell, markdown_table
 from gffsim.sensors import MAX_SENSOR_SAMPLES, measured_name
 from gffsim.trim import TrimResult
@@ -420,10 +420,6 @@ def _check_tolerances(rtol: float, atol: ArrayLike) -> None:
         raise InputError(f"atol must be one positive number or {len(State)}, one per state")
 
 
-GROUND_TOLERANCE_M = 1e-6  # a run may start exactly on the ground (trim at 0 m)
-ALPHA_TOLERANCE_RAD = 1e-9  # or exactly on an alpha limit
-
-
 def _air_relative(wind: WindField | None, t: float, z: NDArray[np.float64]) -> tuple[float, float]:
     """Airspeed [m/s] and alpha [rad] of the air-relative flow, which the aero model sees."""
     speed, alpha = float(z[State.AIRSPEED]), float(z[State.ALPHA])
@@ -557,10 +553,9 @@ def simulate(
         ``"rk4"``: fixed-step classical Runge-Kutta in the compiled kernel
         (:mod:`gffsim.integrator`), steps of at most 10 ms ending on every input switch;
         ``"adaptive"``: DOP853 restarted at every switch, with ``rtol`` and ``atol``;
-        ``"auto"`` (the default): ``"rk4"`` unless tolerances are given. A run with an engine
-        spool, a servo or fuel burn is integrated by the same RK4 in Python (sampled inputs)
-        or adaptively. Both keep alpha within 1e-6 rad of a converged reference over 20 s of a
-        doublet (RK4: 7e-10 rad on the GFF).
+        ``"auto"`` (the default): ``"rk4"`` unless tolerances are given. The kernel flies the
+        engine spool, the servo and fuel burn too. Both keep alpha within 1e-6 rad of a
+        converged reference over 20 s of a doublet (RK4: 7e-10 rad on the GFF).
     rtol, atol
         Tolerances of the adaptive method: relative [-] (default :data:`DEFAULT_RTOL`) and
         absolute for the six rigid-body states [state units] (default :data:`DEFAULT_ATOL`).
@@ -708,7 +703,7 @@ def simulate(
     n_samples = int(np.floor(duration_s * rate_hz * (1 + 1e-12))) + 1
     sample_times = np.arange(n_samples) / rate_hz
     if steps_per_span is not None:
-        grid = _fixed_step_grid(edges, steps_per_span)
+        grid = step_grid(edges, _fixed_step_limit(aircraft, setup, x0))
         # with every output sample on a step end (and no sensor reading between), the loop
         # keeps only the last step's stages, for a stop
         every_stage = bool(parts.sensors) or not _on_grid(sample_times, grid)
@@ -880,17 +875,6 @@ def _fixed_steps(
             "above about 1 ms)"
         )
     return spans.astype(np.int64)
-
-
-def _fixed_step_grid(
-    edges: NDArray[np.float64], steps_per_span: NDArray[np.int64]
-) -> NDArray[np.float64]:
-    """Step end times: each span between switches cut into ``steps_per_span`` equal steps."""
-    span = np.repeat(np.arange(steps_per_span.size), steps_per_span)
-    first = np.cumsum(steps_per_span) - steps_per_span  # index of each span's first step
-    within = np.arange(span.size) - first[span]
-    starts = edges[span] + within * (np.diff(edges) / steps_per_span)[span]
-    return np.concatenate((starts, edges[-1:]))
 
 
 @dataclass(frozen=True)

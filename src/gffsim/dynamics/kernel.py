@@ -168,7 +168,7 @@ ALPHA_TOLERANCE_RAD = 1e-9  # or exactly on an alpha limit
 
 
 def kernel_parameters(aircraft: Aircraft) -> NDArray[np.float64]:
-    """The kernel's parameter rows of an aircraft or a stacked batch, shape ``(N, 15)``.
+    """The kernel's parameter rows of an aircraft or a stacked batch, shape ``(N, 27)``.
 
     Parameters
     ----------
@@ -558,7 +558,7 @@ def rk4_step(
     density
         ``gffsim.atmosphere._density_expansion`` at the step's start altitude: the density
         [kg/m^3] and the derivatives of its logarithm [1/m, 1/m^2], from which each stage's
-        density follows (to 1e-15) without evaluating the atmosphere again.
+        density follows (to 4e-16 over a 10 ms step) without evaluating the atmosphere again.
     p
         Parameters in :data:`PARAMETER_LAYOUT`.
 
