@@ -44,7 +44,10 @@ from gffsim.dynamics.kernel import (
     limit_margins,
     local_density,
     observe,
+    observe_from_loads,
     rk4_step,
+    rk4_step_from,
+    vehicle_rates_loads,
 )
 
 __all__ = [
@@ -338,14 +341,20 @@ def batch_loop(
         air = flow(z, gust_u[0], gust_w[0], windy)
         elevator_base, power_base = base[i, 0], base[i, 1]
         density = local_density(z[4])
-        acting = applied(
+        # the first stage of each step, evaluated at the previous step's end with that step's
+        # inputs, gives the outputs there too (one evaluation, not two)
+        k1, loads = vehicle_rates_loads(
             z,
+            air,
             elevator_base + commands[c, 0, 0, 0],
             power_base + commands[c, 0, 0, 1],
+            density[0],
             servo,
             engine,
+            burn,
+            p,
         )
-        y = observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p)
+        y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
         high = y
         low = y
         row = slot[i]
@@ -370,8 +379,8 @@ def batch_loop(
             if windy:
                 gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
                 gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
-            z_new, _, _, _, _ = rk4_step(
-                z, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
+            z_new, _, _, _, _ = rk4_step_from(
+                z, k1, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
             )
             total = 0.0
             for j in range(_STATES):
@@ -402,8 +411,10 @@ def batch_loop(
                 elevator_end, power_end = elevator[2], power[2]
             z = z_new
             density = local_density(z[4])
-            acting = applied(z, elevator_end, power_end, servo, engine)
-            y = observe(z, air, acting[0], acting[1], p[P_MASS] - z[8], density[0], p)
+            k1, loads = vehicle_rates_loads(
+                z, air, elevator_end, power_end, density[0], servo, engine, burn, p
+            )
+            y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
             high, low = _extremes(high, low, y)
             if code != 0:
                 break

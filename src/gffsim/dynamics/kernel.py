@@ -52,10 +52,14 @@ __all__ = [
     "limit_margins",
     "local_density",
     "observe",
+    "observe_from_loads",
     "parameter_values",
     "rigid_rates",
+    "rigid_rates_from_loads",
     "rk4_step",
+    "rk4_step_from",
     "vehicle_rates",
+    "vehicle_rates_loads",
 ]
 
 # the kernel's parameter vector: Aircraft attribute (or property) of each entry
@@ -303,8 +307,27 @@ def rigid_rates(
         dV/dt [m/s^2], dalpha/dt [rad/s], dtheta/dt [rad/s], dq/dt [rad/s^2], dh/dt [m/s],
         dx/dt [m/s].
     """
+    loads = body_loads(z, air, elevator_rad, thrust_N, density_kgpm3, p)
+    return rigid_rates_from_loads(z, air, loads, mass_kg, p)
+
+
+def rigid_rates_from_loads(z: Any, air: Any, loads: Any, mass_kg: Any, p: Any) -> Any:
+    """:func:`rigid_rates` from the loads of :func:`body_loads` ``(F_x, F_z, M)`` [N, N m].
+
+    Parameters
+    ----------
+    z, air, mass_kg, p
+        As for :func:`rigid_rates`.
+    loads
+        Force along body x and z [N] and pitching moment [N m].
+
+    Returns
+    -------
+    tuple
+        The six derivatives of :func:`rigid_rates`.
+    """
     airspeed, alpha, theta, pitch_rate = z[0], z[1], z[2], z[3]
-    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, density_kgpm3, p)
+    force_x, force_z, moment = loads[0], loads[1], loads[2]
     cos_alpha, sin_alpha = air[4], air[5]  # of the inertial alpha, from flow()
     along = force_x * cos_alpha + force_z * sin_alpha  # thrust cos(alpha) - drag, still air
     normal = force_z * cos_alpha - force_x * sin_alpha  # -thrust sin(alpha) - lift, still air
@@ -339,7 +362,26 @@ def observe(
         V, alpha, theta, q, h, n_z, a_x, a_z, qdot, gamma, V_air, alpha_air (units of
         :data:`OUTPUT_UNITS`).
     """
-    force_x, force_z, moment = body_loads(z, air, elevator_rad, thrust_N, density_kgpm3, p)
+    loads = body_loads(z, air, elevator_rad, thrust_N, density_kgpm3, p)
+    return observe_from_loads(z, air, loads, mass_kg, p)
+
+
+def observe_from_loads(z: Any, air: Any, loads: Any, mass_kg: Any, p: Any) -> Any:
+    """:func:`observe` from the loads of :func:`body_loads` ``(F_x, F_z, M)`` [N, N m].
+
+    Parameters
+    ----------
+    z, air, mass_kg, p
+        As for :func:`rigid_rates`.
+    loads
+        Force along body x and z [N] and pitching moment [N m].
+
+    Returns
+    -------
+    tuple
+        The twelve outputs of :func:`observe`.
+    """
+    force_x, force_z, moment = loads[0], loads[1], loads[2]
     accel_z = force_z / mass_kg
     return (
         z[0],
@@ -485,8 +527,41 @@ def vehicle_rates(
     tuple
         Nine derivatives: the six of :func:`rigid_rates`, then [rad/s], [N/s], [kg/s].
     """
+    return vehicle_rates_loads(
+        z, air, elevator_command, power_command, density_kgpm3, servo, engine, burn_fuel, p
+    )[0]
+
+
+def vehicle_rates_loads(
+    z: Any,
+    air: Any,
+    elevator_command: Any,
+    power_command: Any,
+    density_kgpm3: Any,
+    servo: bool,
+    engine: bool,
+    burn_fuel: bool,
+    p: Any,
+) -> Any:
+    """:func:`vehicle_rates` and the loads behind them, ``(rates, (F_x, F_z, M))``.
+
+    The loads give the outputs at the same state without evaluating them again
+    (:func:`observe_from_loads`): the batch observes each step end from the next step's first
+    stage.
+
+    Parameters
+    ----------
+    z, air, elevator_command, power_command, density_kgpm3, servo, engine, burn_fuel, p
+        As for :func:`vehicle_rates`.
+
+    Returns
+    -------
+    tuple
+        The nine derivatives of :func:`vehicle_rates`, and the loads [N, N, N m].
+    """
     elevator, thrust = applied(z, elevator_command, power_command, servo, engine)
-    rigid = rigid_rates(z, air, elevator, thrust, p[P_MASS] - z[8], density_kgpm3, p)
+    loads = body_loads(z, air, elevator, thrust, density_kgpm3, p)
+    rigid = rigid_rates_from_loads(z, air, loads, p[P_MASS] - z[8], p)
     surface_rate = 0.0 * z[6]
     if servo:
         surface_rate = servo_rate(
@@ -523,7 +598,7 @@ def vehicle_rates(
         surface_rate,
         thrust_rate,
         fuel_rate,
-    )
+    ), loads
 
 
 def rk4_step(
@@ -568,12 +643,53 @@ def rk4_step(
         The new state and the four stage derivatives ``(z_new, k1, k2, k3, k4)``.
     """
     servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
+    k1 = vehicle_rates(
+        z,
+        flow(z, gust_u[0], gust_w[0], windy),
+        elevator[0],
+        power[0],
+        density[0],
+        servo,
+        engine,
+        burn,
+        p,
+    )
+    return rk4_step_from(z, k1, step_s, elevator, power, gust_u, gust_w, windy, vehicle, density, p)
+
+
+def rk4_step_from(
+    z: Any,
+    k1: Any,
+    step_s: Any,
+    elevator: Any,
+    power: Any,
+    gust_u: Any,
+    gust_w: Any,
+    windy: bool,
+    vehicle: Any,
+    density: Any,
+    p: Any,
+) -> Any:
+    """:func:`rk4_step` with its first stage ``k1`` already evaluated (at ``z``, with the
+    step's first inputs), so a loop that evaluated it at the previous step's end does not do
+    it twice.
+
+    Parameters
+    ----------
+    z, step_s, elevator, power, gust_u, gust_w, windy, vehicle, density, p
+        As for :func:`rk4_step`.
+    k1
+        :func:`vehicle_rates` at ``z`` with ``elevator[0]``, ``power[0]`` and the gusts there.
+
+    Returns
+    -------
+    tuple
+        As :func:`rk4_step`.
+    """
+    servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
     half = 0.5 * step_s
     rho, first, second = density[0], density[1], density[2]
     curve = 0.5 * (first * first + second)
-    k1 = vehicle_rates(
-        z, flow(z, gust_u[0], gust_w[0], windy), elevator[0], power[0], rho, servo, engine, burn, p
-    )
     z2 = _shifted(z, half, k1)
     rise = z2[4] - z[4]
     k2 = vehicle_rates(
