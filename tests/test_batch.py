@@ -127,7 +127,8 @@ def test_stop_time_matches_simulate(gff):
     assert single.stopped_early and "alpha above" in single.stop_reason
     result = simulate_batch(gff, t, 30.0, elevator=elevator, step_s=0.005)
     assert result.stop_reason[0].startswith("alpha above")
-    assert abs(result.stop_time_s[0] - single.stop_time_s) < 1e-3
+    # found on the continuous extension: within 1e-6 s (measured 1e-9) of simulate's
+    assert abs(result.stop_time_s[0] - single.stop_time_s) < 1e-6
     assert result.reductions["alpha_rad_max"][0] >= gff.alpha_max_rad - 1e-9
 
 
@@ -297,8 +298,8 @@ def test_a_stopped_flight_reports_its_state_at_the_stop(gff):
         result = simulate_batch(gff, t, 30.0, elevator=nose_up, histories=1, backend=backend)
         stop = result.stop_time_s[0]
         # the peak alpha is the limit's (not a step beyond it), and so is the final state's
-        assert abs(result.reductions["air_alpha_rad_max"][0] - gff.alpha_max_rad) < 1e-4
-        assert abs(result.final_states[0, 1] - gff.alpha_max_rad) < 1e-4
+        assert abs(result.reductions["air_alpha_rad_max"][0] - gff.alpha_max_rad) < 1e-8
+        assert abs(result.final_states[0, 1] - gff.alpha_max_rad) < 1e-8
         flown = result.history_time_s[np.isfinite(result.histories[0, :, 0])]
         assert flown[-1] <= stop < flown[-1] + 0.01
 

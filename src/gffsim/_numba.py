@@ -50,6 +50,9 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "_extremes", False),
     ("gffsim.integrator", "_between", False),
     ("gffsim.integrator", "_between3", False),
+    ("gffsim.integrator", "_along", False),
+    ("gffsim.integrator", "_margin_along", False),
+    ("gffsim.integrator", "_stop_share", False),
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
 )

@@ -72,6 +72,7 @@ DIVERGED = len(STOP_REASONS)
 _OUTPUTS = len(OUTPUT_NAMES)
 _STATES = VEHICLE_STATES
 _LIMITS = len(STOP_REASONS) - 1
+_BISECTIONS = 40
 
 
 def step_grid(edges_s: NDArray[np.float64], max_step_s: float) -> NDArray[np.float64]:
@@ -171,6 +172,83 @@ def _between(a: Any, b: Any, share: Any) -> Any:
 def _between3(a: Any, b: Any, share: Any) -> Any:
     """a + share (b - a)."""
     return a + share * (b - a)
+
+
+def _along(z: Any, k1: Any, k2: Any, k3: Any, k4: Any, step: Any, share: Any) -> Any:
+    """The state at ``share`` of an RK4 step, by its third-order continuous extension.
+
+    x(t_k + s h) = x_k + h (b1 k1 + b2 (k2 + k3) + b4 k4), b1 = s - 3 s^2 / 2 + 2 s^3 / 3,
+    b2 = s^2 - 2 s^3 / 3, b4 = -s^2 / 2 + 2 s^3 / 3 (Hairer, Norsett & Wanner, Solving ODEs I,
+    section II.6); the step's own end at s = 1.
+    """
+    s2 = share * share
+    s3 = s2 * share
+    b1 = step * (share - 1.5 * s2 + 2.0 / 3.0 * s3)
+    b2 = step * (s2 - 2.0 / 3.0 * s3)
+    b4 = step * (-0.5 * s2 + 2.0 / 3.0 * s3)
+    return (
+        z[0] + b1 * k1[0] + b2 * (k2[0] + k3[0]) + b4 * k4[0],
+        z[1] + b1 * k1[1] + b2 * (k2[1] + k3[1]) + b4 * k4[1],
+        z[2] + b1 * k1[2] + b2 * (k2[2] + k3[2]) + b4 * k4[2],
+        z[3] + b1 * k1[3] + b2 * (k2[3] + k3[3]) + b4 * k4[3],
+        z[4] + b1 * k1[4] + b2 * (k2[4] + k3[4]) + b4 * k4[4],
+        z[5] + b1 * k1[5] + b2 * (k2[5] + k3[5]) + b4 * k4[5],
+        z[6] + b1 * k1[6] + b2 * (k2[6] + k3[6]) + b4 * k4[6],
+        z[7] + b1 * k1[7] + b2 * (k2[7] + k3[7]) + b4 * k4[7],
+        z[8] + b1 * k1[8] + b2 * (k2[8] + k3[8]) + b4 * k4[8],
+    )
+
+
+def _margin_along(
+    limit: Any,
+    z: Any,
+    stages: Any,
+    step: Any,
+    share: Any,
+    gusts: Any,
+    windy: bool,
+    ground_m: float,
+    min_airspeed_mps: float,
+    burn: bool,
+    p: Any,
+) -> Any:
+    """Margin ``limit`` of :func:`gffsim.dynamics.kernel.limit_margins` at ``share`` of a step,
+    on the continuous extension, with the gusts linear over the step."""
+    x = _along(z, stages[0], stages[1], stages[2], stages[3], step, share)
+    gust_u = _between3(gusts[0], gusts[1], share)
+    gust_w = _between3(gusts[2], gusts[3], share)
+    margins = limit_margins(x, flow(x, gust_u, gust_w, windy), ground_m, min_airspeed_mps, burn, p)
+    return margins[limit]
+
+
+def _stop_share(
+    limit: Any,
+    z: Any,
+    stages: Any,
+    step: Any,
+    gusts: Any,
+    windy: bool,
+    ground_m: float,
+    min_airspeed_mps: float,
+    burn: bool,
+    p: Any,
+) -> Any:
+    """Where in a step margin ``limit`` reaches zero, as a share of the step: 40 bisections on
+    the continuous extension (the margin is positive at the start, not at the end), to 1e-12 of
+    a step. Floats or arrays."""
+    low = 0.0 * step
+    high = low + 1.0
+    for _ in range(_BISECTIONS):
+        middle = 0.5 * (low + high)
+        positive = (
+            _margin_along(
+                limit, z, stages, step, middle, gusts, windy, ground_m, min_airspeed_mps, burn, p
+            )
+            > 0.0
+        )
+        low = positive * middle + (positive == 0) * low
+        high = positive * high + (positive == 0) * middle
+    return high
 
 
 def path_loop(
@@ -361,7 +439,6 @@ def batch_loop(
         if row >= 0:
             for j in range(_OUTPUTS):
                 histories[row, 0, j] = y[j]
-        before = limit_margins(z, air, ground_m, min_airspeed_mps, burn, p)
         code = 0
         t_stop = grid[n]
         for k in range(n):
@@ -379,7 +456,7 @@ def batch_loop(
             if windy:
                 gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
                 gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
-            z_new, _, _, _, _ = rk4_step_from(
+            z_new, s1, s2, s3, s4 = rk4_step_from(
                 z, k1, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
             )
             total = 0.0
@@ -391,21 +468,25 @@ def batch_loop(
                 break
             air = flow(z_new, gust_u[2], gust_w[2], windy)
             margins = limit_margins(z_new, air, ground_m, min_airspeed_mps, burn, p)
+            stages = (s1, s2, s3, s4)
+            gusts = (gust_u[0], gust_u[2], gust_w[0], gust_w[2])
+            share = 1.0
             for j in range(_LIMITS):
-                if margins[j] <= 0.0:
-                    # where the margin, linear over the step, crosses zero
-                    t_cross = grid[k] + step * before[j] / (before[j] - margins[j])
-                    if code == 0 or t_cross < t_stop:
+                if margins[j] <= 0.0:  # where it crosses zero, on the continuous extension
+                    share_j = _stop_share(
+                        j, z, stages, step, gusts, windy, ground_m, min_airspeed_mps, burn, p
+                    )
+                    if code == 0 or share_j < share:
                         code = j + 1
-                        t_stop = t_cross
+                        share = share_j
             # the inputs at the step end: the next step's first (after a switch there)
             elevator_end, power_end = elevator[2], power[2]
             if k + 1 < n:
                 elevator_end = elevator_base + commands[c, k + 1, 0, 0]
                 power_end = power_base + commands[c, k + 1, 0, 1]
-            if code != 0:  # the flight ends inside the step: the state there, linearly
-                share = (t_stop - grid[k]) / step
-                z_new = _between(z, z_new, share)
+            if code != 0:  # the flight ends inside the step: the state there
+                t_stop = grid[k] + share * step
+                z_new = _along(z, s1, s2, s3, s4, step, share)
                 gust_at_stop = _between3(gust_u[0], gust_u[2], share)
                 air = flow(z_new, gust_at_stop, _between3(gust_w[0], gust_w[2], share), windy)
                 elevator_end, power_end = elevator[2], power[2]
@@ -421,7 +502,6 @@ def batch_loop(
             if row >= 0 and (k + 1) % every == 0:
                 for j in range(_OUTPUTS):
                     histories[row, (k + 1) // every, j] = y[j]
-            before = margins
         for j in range(_OUTPUTS):
             reductions[i, j] = high[j]
             reductions[i, _OUTPUTS + j] = low[j]
@@ -494,7 +574,6 @@ def batch_loop_numpy(
     rows = np.flatnonzero(slot >= 0)
     if rows.size:
         histories[slot[rows], 0, :] = y[:, rows].T
-    before = stacked(limit_margins(z, air, ground_m, min_airspeed_mps, burn, p))
     code = np.zeros(count, dtype=np.int64)
     t_stop = np.full(count, grid[n])
     active = np.ones(count, dtype=bool)
@@ -510,9 +589,9 @@ def batch_loop_numpy(
                 gust_w = tuple(pick(wind, 2 * k + s, 1) for s in range(3))
             else:
                 gust_u = gust_w = (0.0, 0.0, 0.0)
-            z_new = rk4_step(
+            z_new, s1, s2, s3, s4 = rk4_step(
                 z, step, elevator, power, gust_u, gust_w, windy, (servo, engine, burn), density, p
-            )[0]
+            )
             finite = np.isfinite(sum(z_new))
             diverged = active & ~finite
             code[diverged], t_stop[diverged] = DIVERGED, grid[k]
@@ -520,22 +599,45 @@ def batch_loop_numpy(
             air = flow(z_new, gust_u[2], gust_w[2], windy)
             margins = stacked(limit_margins(z_new, air, ground_m, min_airspeed_mps, burn, p))
             crossed = active & (margins <= 0.0)  # (5, N)
-            t_cross = np.where(crossed, grid[k] + step * before / (before - margins), np.inf)
-            first = np.argmin(t_cross, axis=0)
             stopping = crossed.any(axis=0)
-            code[stopping] = first[stopping] + 1
-            t_stop[stopping] = t_cross[first[stopping], np.flatnonzero(stopping)]
+            share = np.ones(count)
+            if stopping.any():  # where each crosses zero, on the continuous extension
+                for j in range(_LIMITS):
+                    these = np.flatnonzero(crossed[j])
+                    if not these.size:
+                        continue
+
+                    def part(value: Any, rows: NDArray[np.int64] = these) -> Any:
+                        return value[rows] if np.ndim(value) else value
+
+                    share_j = _stop_share(
+                        j,
+                        tuple(part(v) for v in z),
+                        tuple(tuple(part(v) for v in stage) for stage in (s1, s2, s3, s4)),
+                        step,
+                        tuple(part(g) for g in (gust_u[0], gust_u[2], gust_w[0], gust_w[2])),
+                        windy,
+                        ground_m,
+                        min_airspeed_mps,
+                        burn,
+                        params[these].T,
+                    )
+                    first_or_earlier = (code[these] == 0) | (share_j < share[these])
+                    code[these[first_or_earlier]] = j + 1
+                    share[these[first_or_earlier]] = share_j[first_or_earlier]
+                t_stop[stopping] = grid[k] + share[stopping] * step
             # the inputs at the step end: the next step's first (after a switch there)
             if k + 1 < n:
                 elevator_end = elevator_base + pick(commands, k + 1, 0, 0)
                 power_end = power_base + pick(commands, k + 1, 0, 1)
             else:
                 elevator_end, power_end = elevator[2], power[2]
-            if stopping.any():  # those flights end inside the step: the state there, linearly
-                share = np.where(stopping, (t_stop - grid[k]) / step, 1.0)
+            if stopping.any():  # those flights end inside the step: the state there
                 z_new = tuple(
-                    np.where(stopping, old + share * (new - old), new)
-                    for new, old in zip(z_new, z, strict=True)
+                    np.where(stopping, along, new)
+                    for new, along in zip(
+                        z_new, _along(z, s1, s2, s3, s4, step, share), strict=True
+                    )
                 )
                 gusts = [
                     np.where(stopping, g[0] + share * (g[2] - g[0]), g[2]) for g in (gust_u, gust_w)
@@ -553,7 +655,6 @@ def batch_loop_numpy(
             if rows.size and (k + 1) % every == 0:
                 keep = rows[active[rows]]
                 histories[slot[keep], (k + 1) // every, :] = y[:, keep].T
-            before = margins
     reductions[:, :_OUTPUTS] = highest.T
     reductions[:, _OUTPUTS:] = lowest.T
     final[:] = np.column_stack(z)
