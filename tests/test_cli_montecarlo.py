@@ -90,7 +90,7 @@ def test_the_summary_holds_one_row_per_run_with_its_seed_draws_and_reductions(re
     trim_alpha = np.array(rows["trim_alpha_rad"])
     assert np.all(alpha_max > trim_alpha + math.radians(0.5))
     assert np.all(alpha_min < trim_alpha - math.radians(0.5))
-    assert "23 runs: completed 23; flew 23 runs" in stdout
+    assert "23 runs: completed 23; 23 flown; this call took" in stdout
     for name in (
         "summary.parquet",
         "histories.parquet",
@@ -170,7 +170,7 @@ def test_resume_after_an_interruption_flies_only_the_missing_chunks(
     (broken / "chunks" / "chunk-000000.parquet").unlink()  # and one finished chunk lost
     code, out, err = run(capsys, *common, "--out", str(broken), "--resume")
     assert code == 0, err
-    assert "23 runs (resumed)" in out and "flew 18 runs" in out  # chunks 0, 2, 3, 4
+    assert "23 runs (resumed)" in out and "for 18 runs" in out  # chunks 0, 2, 3, 4
     for name in ("summary.parquet", "histories.parquet", "run.json"):
         assert (whole / name).read_bytes() == (broken / name).read_bytes(), name
 

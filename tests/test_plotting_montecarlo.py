@@ -106,3 +106,15 @@ def test_the_fan_chart_draws_the_percentiles_of_the_runs_still_flying():
     median = plot_fan(twelve).axes[1].lines[0]
     assert median.get_xdata().tolist() == times.tolist()
     assert median.get_ydata() == pytest.approx([0.0, 2.0, 3.0])
+
+
+def test_the_wilson_interval_is_exact_at_its_ends_for_every_count():
+    # 0 of n and n of n: the bounds are exactly 0 and 1, so no error bar is ever negative
+    # (rounding gave a lower bound of +2e-19 at 0 of 11, and matplotlib refused the plot)
+    from gffsim.plotting_montecarlo import wilson_interval
+
+    for n in range(1, 3001):
+        low, high = wilson_interval(0, n)
+        assert low == 0.0 and 0.0 < high < 1.0
+        low, high = wilson_interval(n, n)
+        assert high == 1.0 and 0.0 < low < 1.0

@@ -1147,8 +1147,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         command = context.command_path.removeprefix("gffsim").strip() if context else ""
         where = f"{command}: " if command else ""
         return _fail(f"{where}{error.format_message()}", 2)
-    except click.exceptions.Abort:
-        return _fail("aborted", 130)
+    except click.exceptions.Abort as error:  # Ctrl-C; a command may say what it kept
+        return _fail(str(error) or "aborted", 130)
     except InputError as error:
         return _fail(str(error), 2)
     except NoSolutionError as error:

@@ -293,6 +293,16 @@ def _progress(total: int) -> Iterator[Callable[[int], None]]:
         yield advance
 
 
+def _probe_scheduler(scheduler: str) -> None:
+    """Refuse, in one line, a --scheduler that cannot be reached."""
+    distributed = _require("distributed", "--workers and --scheduler")
+    try:
+        client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError) as error:
+        raise InputError(f"--scheduler {shown(scheduler)}: cannot connect ({error})") from None
+    client.close()
+
+
 def _fly_chunks(
     plan: MonteCarloPlan,
     todo: list[tuple[int, int, int]],
@@ -664,6 +674,8 @@ def montecarlo(
         chunk_size=chunk_size,
     )
     inputs = [p for p in (aircraft, covariance_path, input_file) if p is not None]
+    if scheduler is not None:  # reach the cluster before anything is written
+        _probe_scheduler(scheduler)
     folder = _prepare_folder(out_dir, resume=resume, settings=settings)
     plan_out = OutputPlan(inputs=inputs)
     summary_out = plan_out.file("--out", folder / SUMMARY_FILE)
@@ -694,12 +706,10 @@ def montecarlo(
             _fly_chunks(plan, todo, store, workers=workers, scheduler=scheduler, advance=advance)
     except KeyboardInterrupt:
         kept = len(chunks) - len(todo) + _count_written(folder, todo)
-        click.echo(
-            f"gffsim: {kept} of {len(chunks)} chunks are in {shown(folder / CHUNKS)}; "
-            f"the same command with --resume flies the rest",
-            err=True,
-        )
-        raise
+        raise click.exceptions.Abort(
+            f"interrupted: {kept} of {len(chunks)} chunks are in {shown(folder / CHUNKS)}; "
+            f"the same command with --resume flies the rest"
+        ) from None
 
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -818,11 +828,20 @@ def _report(columns: dict[str, Any], flown_now: int, elapsed_s: float, *, resume
     """One line of counts: how many runs ended each way."""
     from collections import Counter
 
-    counts = Counter(str(r) for r in columns["stop_reason"])
-    parts = ", ".join(f"{reason} {count:,}" for reason, count in sorted(counts.items()))
+    # a run that was flown counts by how it ended; one that was not, by its status alone (the
+    # reason of a draw outside a range names the value drawn: one count per run otherwise)
+    reasons = [str(r) for r in columns["stop_reason"]]
+    statuses = [str(v) for v in columns.get("status", ["flown"] * len(reasons))]
+    kinds = [
+        r if st in ("flown", "no trim") else st  # the trim's reasons are a short list
+        for r, st in zip(reasons, statuses, strict=True)
+    ]
+    counts = Counter(kinds)
+    parts = ", ".join(f"{kind} {count:,}" for kind, count in sorted(counts.items()))
+    flown = statuses.count("flown")
     rate = flown_now / elapsed_s if elapsed_s > 0 else 0.0
     resumed = " (resumed)" if resume else ""
     click.echo(
-        f"{len(columns['run']):,} runs{resumed}: {parts}; flew {flown_now:,} runs in "
-        f"{elapsed_s:.1f} s ({rate:,.0f} runs/s)"
+        f"{len(reasons):,} runs{resumed}: {parts}; {flown:,} flown; this call took "
+        f"{elapsed_s:.1f} s for {flown_now:,} runs ({rate:,.0f} runs/s)"
     )

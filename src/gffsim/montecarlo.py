@@ -96,9 +96,10 @@ MAX_COVARIANCE_PARAMETERS = 64
 MAX_AIRCRAFT_STEPS = 1e11
 """Most integration steps over all runs (runs x duration / step) [-]: about 2 to 3 hours on
 the 2 cores here, at 1e7 aircraft-steps per second."""
-MAX_HISTORY_SAMPLES = 2_000_000
-"""Most samples over all saved histories [-]: runs x samples per run (about 200 MB as a table
-of 13 columns)."""
+MAX_HISTORY_SAMPLES = 2_500_000
+"""Most samples over all saved histories [-]: runs x samples per run (about 250 MB as a table
+of 13 columns); 1,000 histories of a 20 s run at every 0.01 s step fit (2,002 samples each, at
+most, with the steps that end on input switches)."""
 
 # the start conditions a dispersion may name: name -> (lower, upper, unit, range in words);
 # the ranges are those of the trim (gffsim.trim.trim) and of the ISA model (0 to 20,000 m)

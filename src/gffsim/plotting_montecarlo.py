@@ -84,7 +84,9 @@ def wilson_interval(successes: int, trials: int, z: float = 1.96) -> tuple[float
     denominator = 1 + z**2 / trials
     centre = (p + z**2 / (2 * trials)) / denominator
     half = z * math.sqrt(p * (1 - p) / trials + z**2 / (4 * trials**2)) / denominator
-    return max(0.0, centre - half), min(1.0, centre + half)
+    low = 0.0 if successes <= 0 else max(0.0, centre - half)  # exact ends: no rounding past p
+    high = 1.0 if successes >= trials else min(1.0, centre + half)
+    return low, high
 
 
 def plot_histograms(
@@ -186,8 +188,8 @@ def plot_exceedance(
         counts.append(int(np.sum(others)))
     probabilities = [c / n if n else 0.0 for c in counts]
     intervals = [wilson_interval(c, n) for c in counts]
-    low = [p - lo for p, (lo, _) in zip(probabilities, intervals, strict=True)]
-    high = [hi - p for p, (_, hi) in zip(probabilities, intervals, strict=True)]
+    low = [max(0.0, p - lo) for p, (lo, _) in zip(probabilities, intervals, strict=True)]
+    high = [max(0.0, hi - p) for p, (_, hi) in zip(probabilities, intervals, strict=True)]
     positions = np.arange(len(labels))
     bars.bar(positions, probabilities, yerr=[low, high], capsize=4, color="C3")
     bars.set_xticks(positions, labels, rotation=20, ha="right")
@@ -203,7 +205,15 @@ def plot_exceedance(
             fontsize=8,
         )
     for ax, name, label, factor, limit, below in (
-        (alpha_ax, "alpha_max_rad", r"peak $\alpha$ [deg]", _DEG, alpha_limits_rad[1], False),
+        # the air-relative alpha: the one the stop limit is on (body alpha differs in wind)
+        (
+            alpha_ax,
+            "air_alpha_max_rad",
+            r"peak air-relative $\alpha$ [deg]",
+            _DEG,
+            alpha_limits_rad[1],
+            False,
+        ),
         (nz_ax, "nz_max_g", r"peak $n_z$ [g]", 1.0, None, False),
         (height_ax, "altitude_min_m", "lowest altitude [m]", 1.0, ground_altitude_m, True),
     ):
