@@ -734,7 +734,14 @@ def montecarlo(
         if history_out is not None and history_table is not None:
             _write_parquet(history_table, staged(history_out))
         columns = _numpy_columns(summary)
-        title = f"{shown(model.name)}, {runs:,} runs at {airspeed_mps:g} m/s, {altitude_m:g} m"
+        spread_names = [shown(text.split("=", 1)[0]) for text in dispersions]
+        if covariance_path is not None:
+            spread_names.append("a covariance")
+        spread = f", dispersed: {', '.join(spread_names)}" if spread_names else ""
+        title = (
+            f"{shown(model.name)}, {runs:,} runs from {airspeed_mps:g} m/s, {altitude_m:g} m "
+            f"(nominal){spread}"
+        )
         if "histograms" in figures:
             plot_histograms(columns, path=staged(figures["histograms"]), title=title)
         if "exceedance" in figures:

@@ -401,7 +401,7 @@ def covariance_from_data(data: object, *, where: str = "covariance") -> Covarian
         raise InputError(f"{where}: {'; '.join(words)} (keys: parameters, mean, covariance)")
     names = data["parameters"]
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
-        raise InputError(f"{where}: parameters must be a list of names")
+        raise InputError(f"{where}: parameters must be a non-empty list of names")
     if len(names) > MAX_COVARIANCE_PARAMETERS:
         raise InputError(f"{where}: {len(names)} parameters; at most {MAX_COVARIANCE_PARAMETERS}")
     targets = []
