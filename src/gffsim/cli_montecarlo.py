@@ -737,10 +737,10 @@ def montecarlo(
         spread_names = [shown(text.split("=", 1)[0]) for text in dispersions]
         if covariance_path is not None:
             spread_names.append("a covariance")
-        spread = f", dispersed: {', '.join(spread_names)}" if spread_names else ""
+        dispersed = f", dispersed: {', '.join(spread_names)}" if spread_names else ""
         title = (
             f"{shown(model.name)}, {runs:,} runs from {airspeed_mps:g} m/s, {altitude_m:g} m "
-            f"(nominal){spread}"
+            f"(nominal){dispersed}"
         )
         if "histograms" in figures:
             plot_histograms(columns, path=staged(figures["histograms"]), title=title)
