@@ -50,6 +50,7 @@ from gffsim.dynamics.kernel import (
     limit_margins,
     still_air,
 )
+from gffsim.dynamics.longitudinal import STATE_NAMES
 from gffsim.errors import InputError
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
 from gffsim.integrator import SERVO_STEP_LAGS, batch_loop_numpy, stage_times, step_grid
@@ -149,16 +150,7 @@ class BatchResult:
         columns: dict[str, NDArray[Any]] = dict(self.reductions)
         columns["stop_reason"] = self.stop_reason
         columns["stop_time_s"] = self.stop_time_s
-        for j, name in enumerate(
-            (
-                "airspeed_mps",
-                "alpha_rad",
-                "theta_rad",
-                "pitch_rate_radps",
-                "altitude_m",
-                "distance_m",
-            )
-        ):
+        for j, name in enumerate(STATE_NAMES):
             columns[f"final_{name}"] = self.final_states[:, j]
         return columns
 

@@ -690,6 +690,8 @@ def rk4_step_from(
     half = 0.5 * step_s
     rho, first, second = density[0], density[1], density[2]
     curve = 0.5 * (first * first + second)
+    # the three stages are written out: a shared stage function, called three times, made the
+    # compiled batch 20-50 % slower per step (measured; numba passes the tuples through a call)
     z2 = _shifted(z, half, k1)
     rise = z2[4] - z[4]
     k2 = vehicle_rates(
