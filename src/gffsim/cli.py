@@ -25,7 +25,7 @@ import click
 
 # Start-up: `gffsim --help` loads click and these light modules only. The physics (trim,
 # simulate, the model-file reader, scipy, rich) is imported inside the command that uses it, and
-# the command groups of other modules are loaded when named (_LazyGroup).
+# the command groups of other modules are loaded when named (LazyGroup).
 from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
 from gffsim.errors import GffsimWarning, InputError, NoSolutionError, shown
 
@@ -262,6 +262,17 @@ def _working(what: str) -> Iterator[None]:
 # imported when its command runs or its own help is asked for.
 _LAZY_COMMANDS: dict[str, tuple[str, str, str]] = {
     "aircraft": ("gffsim.cli_aircraft", "aircraft", "The built-in aircraft and their model files."),
+    "design-input": (
+        "gffsim.cli_design",
+        "design_input",
+        "Design an elevator input (multisine, 3-2-1-1, doublet) and predict its standard errors.",
+    ),
+    "identify": (
+        "gffsim.cli_identify",
+        "identify",
+        "System identification from flight data: regression, output-error, transfer function.",
+    ),
+    "log": ("gffsim.cli_log", "log", "Flight logs (ArduPilot .bin, PX4 .ulg): info and convert."),
     "montecarlo": (
         "gffsim.cli_montecarlo",
         "montecarlo",
@@ -281,12 +292,19 @@ _LAZY_COMMANDS: dict[str, tuple[str, str, str]] = {
 
 
 class _LazyCommands(dict[str, click.Command]):
-    """A group's commands, where those of :data:`_LAZY_COMMANDS` are imported when first read.
+    """A group's commands, where those of a lazy table are imported when first read.
 
-    Read by name, a lazy command is imported then; read in full (iterated, its keys, values,
-    items or length), all are. ``in`` and :meth:`loaded` import nothing. So ``cli.commands``
-    stays the complete mapping of click's API.
+    The table maps a name to (module, attribute, short help), as :data:`_LAZY_COMMANDS`. Read
+    by name, a lazy command is imported then; read in full (iterated, its keys, values, items or
+    length), all are. ``in`` and :meth:`loaded` import nothing. So ``group.commands`` stays the
+    complete mapping of click's API.
     """
+
+    def __init__(
+        self, commands: dict[str, click.Command], lazy: dict[str, tuple[str, str, str]]
+    ) -> None:
+        super().__init__(commands)
+        self.lazy = lazy
 
     def loaded(self, name: str) -> bool:
         """Whether the command is imported already (without importing it)."""
@@ -297,13 +315,13 @@ class _LazyCommands(dict[str, click.Command]):
         return list(super().keys())
 
     def _load(self, name: str | None = None) -> None:
-        for lazy in _LAZY_COMMANDS if name is None else (name,):
-            if lazy in _LAZY_COMMANDS and not self.loaded(lazy):
-                module, attribute, _ = _LAZY_COMMANDS[lazy]
+        for lazy in self.lazy if name is None else (name,):
+            if lazy in self.lazy and not self.loaded(lazy):
+                module, attribute, _ = self.lazy[lazy]
                 self[lazy] = getattr(importlib.import_module(module), attribute)
 
     def __contains__(self, name: object) -> bool:
-        return name in _LAZY_COMMANDS or super().__contains__(name)
+        return name in self.lazy or super().__contains__(name)
 
     def __getitem__(self, name: str) -> click.Command:
         self._load(name)
@@ -334,25 +352,33 @@ class _LazyCommands(dict[str, click.Command]):
         return super().items()
 
 
-class _LazyGroup(click.Group):
-    """The ``gffsim`` group: the commands of :data:`_LAZY_COMMANDS` are imported on demand."""
+class LazyGroup(click.Group):
+    """A click group whose commands of the table ``lazy`` are imported on demand.
 
-    _listing = False  # True while the top-level help lists the commands
+    Its help lists them by their short help without importing them; a command's module is
+    imported when it runs or its own help is asked for. The ``gffsim`` group is one, with
+    :data:`_LAZY_COMMANDS`; ``gffsim identify`` and ``gffsim log`` are others.
+    """
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
+    _listing = False  # True while the help lists the commands
+
+    def __init__(
+        self, *args: Any, lazy: dict[str, tuple[str, str, str]] | None = None, **kwargs: Any
+    ) -> None:
         super().__init__(*args, **kwargs)
-        self.commands = _LazyCommands(self.commands)
+        self.lazy = _LAZY_COMMANDS if lazy is None else lazy
+        self.commands = _LazyCommands(self.commands, self.lazy)
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         commands = self.commands
         loaded = commands.loaded_names() if isinstance(commands, _LazyCommands) else commands
-        return sorted({*loaded, *_LAZY_COMMANDS})
+        return sorted({*loaded, *self.lazy})
 
     def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
         commands = self.commands
         if self._listing and isinstance(commands, _LazyCommands) and not commands.loaded(cmd_name):
-            if cmd_name in _LAZY_COMMANDS:  # a stand-in that gives the same short help
-                return click.Command(cmd_name, help=_LAZY_COMMANDS[cmd_name][2])
+            if cmd_name in self.lazy:  # a stand-in that gives the same short help
+                return click.Command(cmd_name, help=self.lazy[cmd_name][2])
         return commands.get(cmd_name)
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
@@ -364,7 +390,7 @@ class _LazyGroup(click.Group):
 
 
 @click.group(
-    cls=_LazyGroup,
+    cls=LazyGroup,
     context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
     invoke_without_command=True,
 )

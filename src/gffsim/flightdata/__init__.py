@@ -1,0 +1,25 @@
+"""Flight data: readers of simulate CSVs, column-mapped CSVs, Parquet, ArduPilot and PX4 logs.
+
+Every reader gives a :class:`FlightData` (named SI channels on one uniform time base). The
+names below are loaded on first use (PEP 562): reading a CSV never imports pymavlink or pyulog.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from gffsim._lazy import install
+
+# public name -> the module that owns it
+_SOURCES: dict[str, str] = {
+    "CHANNEL_UNITS": "gffsim.flightdata.data",
+    "FlightData": "gffsim.flightdata.data",
+    "Gap": "gffsim.flightdata.data",
+}
+
+__all__ = ["CHANNEL_UNITS", "FlightData", "Gap"]
+
+if TYPE_CHECKING:
+    from gffsim.flightdata.data import CHANNEL_UNITS, FlightData, Gap
+
+install(__name__, _SOURCES)
