@@ -17,7 +17,7 @@ import math
 import os
 import sys
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -301,7 +301,7 @@ class _LazyCommands(dict[str, click.Command]):
     """
 
     def __init__(
-        self, commands: dict[str, click.Command], lazy: dict[str, tuple[str, str, str]]
+        self, commands: Mapping[str, click.Command], lazy: dict[str, tuple[str, str, str]]
     ) -> None:
         super().__init__(commands)
         self.lazy = lazy
