@@ -15,11 +15,14 @@ _SOURCES: dict[str, str] = {
     "CHANNEL_UNITS": "gffsim.flightdata.data",
     "FlightData": "gffsim.flightdata.data",
     "Gap": "gffsim.flightdata.data",
+    "find_gaps": "gffsim.flightdata.resample",
+    "resample_series": "gffsim.flightdata.resample",
 }
 
-__all__ = ["CHANNEL_UNITS", "FlightData", "Gap"]
+__all__ = ["CHANNEL_UNITS", "FlightData", "Gap", "find_gaps", "resample_series"]
 
 if TYPE_CHECKING:
     from gffsim.flightdata.data import CHANNEL_UNITS, FlightData, Gap
+    from gffsim.flightdata.resample import find_gaps, resample_series
 
 install(__name__, _SOURCES)
