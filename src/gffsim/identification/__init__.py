@@ -9,8 +9,22 @@ from __future__ import annotations
 from gffsim._lazy import install
 
 # public name -> the module that owns it
-_SOURCES: dict[str, str] = {}
+_SOURCES: dict[str, str] = {
+    "Estimate": "gffsim.identification.output_error",
+    "ModelDivergedError": "gffsim.identification.output_error",
+    "OutputErrorModel": "gffsim.identification.output_error",
+    "OutputErrorResult": "gffsim.identification.output_error",
+    "colored_covariance": "gffsim.identification.output_error",
+    "fit_output_error": "gffsim.identification.output_error",
+}
 
-__all__: list[str] = []
+__all__: list[str] = [
+    "Estimate",
+    "ModelDivergedError",
+    "OutputErrorModel",
+    "OutputErrorResult",
+    "colored_covariance",
+    "fit_output_error",
+]
 
 install(__name__, _SOURCES)
