@@ -94,7 +94,7 @@ def frequency_grid_hz(low_hz: float, high_hz: float, step_hz: float) -> NDArray[
     if not (np.isfinite(step_hz) and step_hz > 0):
         raise InputError(f"frequency step {step_hz:g} Hz must be positive")
     count = int(np.floor((high_hz - low_hz) / step_hz + 1e-9)) + 1
-    return low_hz + step_hz * np.arange(count)
+    return np.asarray(low_hz + step_hz * np.arange(count), dtype=np.float64)
 
 
 def _samples(x: ArrayLike, name: str) -> NDArray[np.float64]:
