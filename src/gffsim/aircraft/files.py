@@ -8,12 +8,13 @@ numeric field has a plausible range (:class:`gffsim.tomlfiles.Range`), listed in
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import warnings
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any, Self, get_args
+from typing import Annotated, Any, NewType, Self, get_args
 
 import tomli_w
 from pydantic import (
@@ -26,7 +27,7 @@ from pydantic import (
 )
 
 from gffsim.actuators import Actuator
-from gffsim.aircraft.model import AeroDerivatives, Aircraft
+from gffsim.aircraft.model import AeroDerivatives, Aircraft, ElevatorCalibration
 from gffsim.atmosphere import MAX_ALTITUDE_M, MIN_ALTITUDE_M
 from gffsim.errors import GffsimWarning, InputError, ModelFileError, shown
 from gffsim.fileio import atomic_text_writer
@@ -308,6 +309,82 @@ _SensorsSection = create_model(
 )
 
 
+# [calibration.elevator]: the servo pulse width to elevator deflection table of a flight log
+PWM_RANGE = Range(500.0, 2500.0, "us")
+"""Servo pulse widths accepted [us]: every RC servo protocol lies inside 500-2500 us."""
+_DEFLECTION_RANGE = Range(-90.0, 90.0, "deg")
+_CALIBRATION_POINTS = (2, 64)
+_LIST_BOUNDS = {  # what fields_markdown says of the list fields
+    "pwm_us": f"{_CALIBRATION_POINTS[0]} to {_CALIBRATION_POINTS[1]} values, each "
+    f"{PWM_RANGE.text(unit=False)}",
+    "deflection_deg": f"as many values as pwm_us, each {_DEFLECTION_RANGE.text(unit=False)}",
+}
+_RCOU_CHANNEL = r"^RCOU\.C([1-9]|1[0-9]|2[0-9]|3[0-2])$"
+# list elements as their own type, so that the schema walk (and its range tests) treat the list
+# as one field; each element is checked against its range by _each_in
+_PulseWidth = NewType("_PulseWidth", float)
+_Deflection = NewType("_Deflection", float)
+
+
+def _each_in(limits: Range) -> AfterValidator:
+    def check(values: list[float]) -> list[float]:
+        for value in values:
+            limits._check(value)
+        return values
+
+    return AfterValidator(check)
+
+
+class _ElevatorCalibrationSection(_Section):
+    pwm_us: Annotated[
+        list[_PulseWidth],
+        Field(min_length=_CALIBRATION_POINTS[0], max_length=_CALIBRATION_POINTS[1]),
+        _each_in(PWM_RANGE),
+    ] = Field(description="servo pulse widths of the measured points, strictly increasing")
+    deflection_deg: Annotated[
+        list[_Deflection],
+        Field(min_length=_CALIBRATION_POINTS[0], max_length=_CALIBRATION_POINTS[1]),
+        _each_in(_DEFLECTION_RANGE),
+    ] = Field(
+        description="elevator deflection at each pulse width, positive trailing-edge down, "
+        "strictly increasing or strictly decreasing"
+    )
+    channel: Annotated[str, Field(pattern=_RCOU_CHANNEL)] | None = Field(
+        default=None,
+        description='the servo output of the elevator in an ArduPilot log, "RCOU.C2"; '
+        "absent: found from the log's SERVOn_FUNCTION",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> Self:
+        pwm, deflection = self.pwm_us, self.deflection_deg
+        if len(deflection) != len(pwm):
+            raise ValueError(
+                f"deflection_deg has {len(deflection)} values, pwm_us has {len(pwm)}; "
+                "give one deflection per pulse width"
+            )
+        if any(b <= a for a, b in itertools.pairwise(pwm)):
+            raise ValueError("pwm_us must be strictly increasing")
+        steps = [b - a for a, b in itertools.pairwise(deflection)]
+        if not (all(d > 0 for d in steps) or all(d < 0 for d in steps)):
+            raise ValueError(
+                "deflection_deg must be strictly increasing or strictly decreasing "
+                "(one pulse width per deflection)"
+            )
+        return self
+
+    def to_calibration(self) -> ElevatorCalibration:
+        return ElevatorCalibration(
+            pwm_us=tuple(float(v) for v in self.pwm_us),
+            deflection_rad=tuple(math.radians(v) for v in self.deflection_deg),
+            channel=self.channel,
+        )
+
+
+class _CalibrationSection(_Section):
+    elevator: _ElevatorCalibrationSection | None = None
+
+
 _Scale = Annotated[float, Range(0.001, 1.0)]
 _Altitude = Annotated[float, Range(MIN_ALTITUDE_M, MAX_ALTITUDE_M, "m")]  # the ISA range of gffsim
 
@@ -325,7 +402,7 @@ class _SimilaritySection(_Section):
 
 
 _TABLES = ("aircraft", "mass", "geometry", "aerodynamics", "propulsion", "controls")
-_OPTIONAL_TABLES = ("similarity", "engine", "actuator")
+_OPTIONAL_TABLES = ("similarity", "engine", "actuator", "calibration")
 
 
 def _field_names(model: type[BaseModel], prefix: str) -> set[str]:
@@ -356,6 +433,7 @@ class AircraftFile(_Section):
     engine: _EngineSection | None = None
     actuator: _ActuatorSection | None = None
     sensors: _SensorsSection | None = None  # type: ignore[valid-type]
+    calibration: _CalibrationSection | None = None
     sources: dict[Annotated[str, Field(max_length=200)], Annotated[str, Field(max_length=2000)]] = (
         Field(default_factory=dict)
     )
@@ -421,7 +499,13 @@ class AircraftFile(_Section):
             actuator=self._actuator(),
             sensors=self.sensors.to_sensors() if self.sensors else (),
             sources=dict(self.sources),
+            elevator_calibration=self._elevator_calibration(),
         )
+
+    def _elevator_calibration(self) -> ElevatorCalibration | None:
+        if self.calibration is None or self.calibration.elevator is None:
+            return None
+        return self.calibration.elevator.to_calibration()
 
     def _engine(self) -> Engine | None:
         if self.engine is None:
@@ -476,6 +560,9 @@ def fields_markdown() -> str:
         bounds = item.range.text(unit=False) if item.range else "text, one line"
         if item.range is None and name == "description":
             bounds = "text"
+        if item.range is None and name in _LIST_BOUNDS:
+            bounds = _LIST_BOUNDS[name]
+            unit = {"pwm_us": "us", "deflection_deg": "deg"}[name]
         meaning = item.description.replace("|", "\\|")  # a bar would end the cell
         lines.append(f"| {label} | `{name}` | {unit} | {meaning} | {bounds} |")
     lines.append(
@@ -717,10 +804,20 @@ def aircraft_to_data(aircraft: Aircraft) -> dict[str, Any]:
                 "rate_hz": sensor.rate_hz,
                 "delay_s": sensor.delay_s,
             }
-    return {
+    tables = {
         k: {n: float(v) if isinstance(v, int | float) else v for n, v in t.items()}
         for k, t in data.items()
     }
+    if aircraft.elevator_calibration is not None:
+        calibration = aircraft.elevator_calibration
+        elevator: dict[str, Any] = {
+            "pwm_us": [float(v) for v in calibration.pwm_us],
+            "deflection_deg": [math.degrees(v) for v in calibration.deflection_rad],
+        }
+        if calibration.channel is not None:
+            elevator["channel"] = calibration.channel
+        tables["calibration"] = {"elevator": elevator}
+    return tables
 
 
 def write_aircraft(

@@ -20,7 +20,7 @@ if TYPE_CHECKING:  # annotations only: the core imports no more than it uses
     from gffsim.propulsion import Engine
     from gffsim.sensors import Sensor
 
-__all__ = ["AeroDerivatives", "Aircraft", "stack_aircraft"]
+__all__ = ["AeroDerivatives", "Aircraft", "ElevatorCalibration", "stack_aircraft"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,44 @@ class AeroDerivatives:
     cm_alpha_per_rad: float
     cm_q_per_rad: float
     cm_delta_e_per_rad: float
+
+
+@dataclass(frozen=True)
+class ElevatorCalibration:
+    """The elevator servo's throw: the deflection for each servo pulse width, measured.
+
+    ``[calibration.elevator]`` of the model file. A log records the servo output as a pulse
+    width (ArduPilot RCOU.Cn) or as a normalised demand (AETR.Elev) that the servo parameters
+    turn into one; this table turns it into the elevator angle, by linear interpolation between
+    its points (held at the end values outside them).
+
+    Attributes
+    ----------
+    pwm_us
+        Pulse widths [us], strictly increasing, at least 2.
+    deflection_rad
+        Elevator deflection at each pulse width [rad], positive trailing-edge down; strictly
+        monotonic, so that a deflection also gives one pulse width.
+    channel
+        The log field of the elevator servo, ``"RCOU.C2"``; None to find it from the log's
+        SERVOn_FUNCTION parameters.
+    """
+
+    pwm_us: tuple[float, ...]
+    deflection_rad: tuple[float, ...]
+    channel: str | None = None
+
+    def deflection(self, pwm_us: Any) -> Any:
+        """Elevator deflection [rad] for pulse widths ``pwm_us`` [us] (np.interp on the table)."""
+        return np.interp(pwm_us, self.pwm_us, self.deflection_rad)
+
+    def pulse_width(self, deflection_rad: Any) -> Any:
+        """Pulse width [us] for elevator deflections ``deflection_rad`` [rad] (the inverse)."""
+        deflection = np.asarray(self.deflection_rad, dtype=float)
+        pwm = np.asarray(self.pwm_us, dtype=float)
+        if deflection[0] > deflection[-1]:
+            deflection, pwm = deflection[::-1], pwm[::-1]
+        return np.interp(deflection_rad, deflection, pwm)
 
 
 @dataclass(frozen=True)
@@ -111,6 +149,9 @@ class Aircraft:
         default suite.
     sources
         Where each value comes from, keyed by model-file field (``"mass.mass_kg"``).
+    elevator_calibration
+        The elevator servo's pulse width to deflection table (``[calibration.elevator]``),
+        used to read the elevator from a flight log; None when the file has none.
     """
 
     name: str
@@ -135,6 +176,7 @@ class Aircraft:
     actuator: Actuator | None = None
     sensors: tuple[Sensor, ...] = ()
     sources: Mapping[str, str] = field(default_factory=dict, repr=False)
+    elevator_calibration: ElevatorCalibration | None = field(default=None, repr=False)
 
     @property
     def aspect_ratio(self) -> float:
