@@ -10,6 +10,9 @@ from gffsim._lazy import install
 
 # public name -> the module that owns it
 _SOURCES: dict[str, str] = {
+    "AircraftIdentification": "gffsim.identification.aircraft_model",
+    "AircraftModel": "gffsim.identification.aircraft_model",
+    "identify_aircraft": "gffsim.identification.aircraft_model",
     "Estimate": "gffsim.identification.output_error",
     "ModelDivergedError": "gffsim.identification.output_error",
     "OutputErrorModel": "gffsim.identification.output_error",
@@ -19,12 +22,15 @@ _SOURCES: dict[str, str] = {
 }
 
 __all__: list[str] = [
+    "AircraftIdentification",
+    "AircraftModel",
     "Estimate",
     "ModelDivergedError",
     "OutputErrorModel",
     "OutputErrorResult",
     "colored_covariance",
     "fit_output_error",
+    "identify_aircraft",
 ]
 
 install(__name__, _SOURCES)
