@@ -13,7 +13,7 @@ import pytest
 
 from gffsim.errors import InputError
 from gffsim.flightdata.data import Gap
-from gffsim.flightdata.resample import DEFAULT_GAP_FACTOR, find_gaps, resample_series
+from gffsim.flightdata.resample import DEFAULT_GAP_FACTOR, find_gaps, nice_rate, resample_series
 
 
 def att_like_times(rng: np.random.Generator, *, start_s: float, end_s: float, rate_hz: float):
@@ -72,7 +72,26 @@ def test_linear_signal_is_reproduced_exactly_on_the_grid() -> None:
     assert data.source == "synthetic"
 
 
-def test_default_rate_rounds_to_two_significant_figures() -> None:
+@pytest.mark.parametrize(
+    ("measured", "nice"),
+    [
+        (49.8, 50.0),
+        (99.0, 100.0),
+        (101.0, 100.0),
+        (24.6, 25.0),
+        (12.4, 12.5),
+        (0.98, 1.0),
+        (396.0, 400.0),
+        (33.3, 33.0),
+        (70.0, 70.0),
+        (1.0 / 0.02, 50.0),
+    ],
+)
+def test_nice_rate(measured, nice) -> None:
+    assert nice_rate(measured) == nice
+
+
+def test_default_rate_is_the_fastest_median_rounded() -> None:
     t = np.arange(0.0, 10.0, 1.0 / 49.8)  # a message logged at 49.8 Hz
     data = resample_series({"x": (t, np.sin(t))}, {"x": "1"}, source="s")
     assert data.dt_s == pytest.approx(1.0 / 50.0)

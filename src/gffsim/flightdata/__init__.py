@@ -16,12 +16,35 @@ _SOURCES: dict[str, str] = {
     "FlightData": "gffsim.flightdata.data",
     "Gap": "gffsim.flightdata.data",
     "find_gaps": "gffsim.flightdata.resample",
+    "parse_column_map": "gffsim.flightdata.csvfile",
+    "read_csv": "gffsim.flightdata.csvfile",
+    "read_parquet": "gffsim.flightdata.csvfile",
+    "write_csv": "gffsim.flightdata.csvfile",
+    "write_parquet": "gffsim.flightdata.csvfile",
     "resample_series": "gffsim.flightdata.resample",
 }
 
-__all__ = ["CHANNEL_UNITS", "FlightData", "Gap", "find_gaps", "resample_series"]
+__all__ = [
+    "CHANNEL_UNITS",
+    "FlightData",
+    "Gap",
+    "find_gaps",
+    "parse_column_map",
+    "read_csv",
+    "read_parquet",
+    "resample_series",
+    "write_csv",
+    "write_parquet",
+]
 
 if TYPE_CHECKING:
+    from gffsim.flightdata.csvfile import (
+        parse_column_map,
+        read_csv,
+        read_parquet,
+        write_csv,
+        write_parquet,
+    )
     from gffsim.flightdata.data import CHANNEL_UNITS, FlightData, Gap
     from gffsim.flightdata.resample import find_gaps, resample_series
 

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from gffsim.errors import InputError, shown
 from gffsim.flightdata.data import FlightData, Gap
 
-__all__ = ["DEFAULT_GAP_FACTOR", "MAX_SAMPLES", "find_gaps", "resample_series"]
+__all__ = ["DEFAULT_GAP_FACTOR", "MAX_SAMPLES", "find_gaps", "nice_rate", "resample_series"]
 
 # A channel is in a gap where it has no sample for longer than this many times its own median
 # sample interval (when max_gap_s is not given). Five intervals tolerate the jitter and the
@@ -98,8 +98,8 @@ def resample_series(
     units
         Channel name -> unit text, one for every channel of ``series``.
     rate_hz
-        Rate of the grid [Hz], > 0. Default: the fastest channel's median sample rate rounded
-        to two significant figures (a 49.8 Hz message gives 50 Hz).
+        Rate of the grid [Hz], > 0. Default: the fastest channel's median sample rate, rounded
+        by :func:`nice_rate` (a 49.8 Hz message gives 50 Hz).
     max_gap_s
         Longest silence of a channel that is still interpolated [s], > 0. Default: for each
         channel, :data:`DEFAULT_GAP_FACTOR` times its own median sample interval.
@@ -246,7 +246,34 @@ def _median_step(times: NDArray[np.float64]) -> float:
 
 def _default_rate(cleaned: Mapping[str, tuple[NDArray[np.float64], NDArray[np.float64]]]) -> float:
     fastest = max(1.0 / _median_step(times) for times, _ in cleaned.values())
-    return float(f"{fastest:.2g}")  # two significant figures: 49.8 Hz -> 50 Hz, 398 -> 400
+    return nice_rate(fastest)
+
+
+# loggers run at round rates (ArduPilot 10/25/50/400 Hz, PX4 50/100/200/250 Hz)
+_NICE_MANTISSAS = (1.0, 1.2, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
+
+
+def nice_rate(rate_hz: float) -> float:
+    """A measured sample rate rounded to the round rate a logger runs at.
+
+    Parameters
+    ----------
+    rate_hz
+        A measured rate [Hz], > 0, such as the inverse of a median sample interval.
+
+    Returns
+    -------
+    float
+        The nearest of 1, 1.2, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten when
+        one is within 5 % (99.0 Hz -> 100 Hz, 24.6 Hz -> 25 Hz), otherwise the rate to two
+        significant figures (33.3 Hz -> 33 Hz) [Hz].
+    """
+    rate = _positive(rate_hz, "rate_hz")
+    decade = 10.0 ** math.floor(math.log10(rate))
+    nearest = min((m * decade for m in _NICE_MANTISSAS), key=lambda r: abs(r - rate))
+    if abs(nearest - rate) <= 0.05 * rate:
+        return float(nearest)
+    return float(f"{rate:.2g}")
 
 
 def _positive(value: float, name: str) -> float:
