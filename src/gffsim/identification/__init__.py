@@ -17,8 +17,9 @@ _SOURCES: dict[str, str] = {
     "ModelDivergedError": "gffsim.identification.output_error",
     "OutputErrorModel": "gffsim.identification.output_error",
     "OutputErrorResult": "gffsim.identification.output_error",
-    "colored_covariance": "gffsim.identification.output_error",
+    "colored_output_covariance": "gffsim.identification.output_error",
     "fit_output_error": "gffsim.identification.output_error",
+    "StateSpaceModel": "gffsim.identification.state_space",
 }
 
 __all__: list[str] = [
@@ -28,7 +29,8 @@ __all__: list[str] = [
     "ModelDivergedError",
     "OutputErrorModel",
     "OutputErrorResult",
-    "colored_covariance",
+    "StateSpaceModel",
+    "colored_output_covariance",
     "fit_output_error",
     "identify_aircraft",
 ]

@@ -12,7 +12,7 @@ The method is SIDPAC's ``oe``/``mnr`` (E. A. Morelli, NASA Langley) and Klein & 
 - where the full step raises the cost (or the model diverges), the step is halved, then damped
   (Levenberg-Marquardt) instead of SIDPAC's simplex fall-back;
 - the Cramér-Rao standard errors from M⁻¹ (white residuals) and the colored-residual correction
-  of ``m_colores`` (see :func:`colored_covariance`).
+  of ``m_colores`` (see :func:`colored_output_covariance`).
 
 The model is anything with the :class:`OutputErrorModel` shape; :class:`StateSpaceModel`
 (``gffsim.identification.state_space``) wraps a user's ``f(t, x, u, params)``.
@@ -36,7 +36,7 @@ __all__ = [
     "ModelDivergedError",
     "OutputErrorModel",
     "OutputErrorResult",
-    "colored_covariance",
+    "colored_output_covariance",
     "fit_output_error",
 ]
 
@@ -207,7 +207,7 @@ def _cross_correlations(v: NDArray[np.float64]) -> NDArray[np.float64]:
     return cross / (n - np.arange(n))[:, None, None]
 
 
-def colored_covariance(
+def colored_output_covariance(
     sensitivities: ArrayLike,
     residuals: ArrayLike,
     weights: ArrayLike,
@@ -452,103 +452,97 @@ def fit_output_error(
     converged = False
     reason = f"no convergence in {max_iterations} iterations"
     s_current: NDArray[np.float64] | None = None
+    s_theta: NDArray[np.float64] | None = None  # where s_current was taken
     while iterations < max_iterations:
-        try:
-            _, s = model.sensitivities(current.theta)
-        except ModelDivergedError:
-            reason = "the model diverged while its sensitivities were computed"
-            break
-        s = np.asarray(s, dtype=float)
-        if s.shape != (n, n_o, p):
-            raise InputError(
-                f"the model returned sensitivities of shape {s.shape}, not {(n, n_o, p)}"
-            )
-        s = np.where(valid[:, :, None], s, 0.0)
-        s_current = s
+        if s_theta is None or not np.array_equal(s_theta, current.theta):
+            try:
+                _, s = model.sensitivities(current.theta)
+            except ModelDivergedError:
+                reason = "the model diverged while its sensitivities were computed"
+                break
+            s = np.asarray(s, dtype=float)
+            if s.shape != (n, n_o, p):
+                raise InputError(
+                    f"the model returned sensitivities of shape {s.shape}, not {(n, n_o, p)}"
+                )
+            s_current = np.where(valid[:, :, None], s, 0.0)
+            s_theta = current.theta.copy()
+        assert s_current is not None
         iterations += 1
-        ws = s * w[None, :, None]
-        info = np.einsum("iap,iaq->pq", ws, s)
+        # SIDPAC mnr: M = Σ Sᵀ R⁻¹ S, g = Σ Sᵀ R⁻¹ v (K&M ch. 6)
+        ws = s_current * w[None, :, None]
+        info = np.einsum("iap,iaq->pq", ws, s_current)
         grad = np.einsum("iap,ia->p", ws, current.v)
-        # active set: a parameter on a bound that the step would push outward is held
-        free = np.ones(p, dtype=bool)
-        step = np.zeros(p)
-        for _ in range(p + 1):
-            m_inv, _ = _svd_inverse(info[np.ix_(free, free)], cutoff)
-            step[:] = 0.0
-            step[free] = m_inv @ grad[free]
-            blocked = free & (
-                ((current.theta <= lo) & (step < 0.0)) | ((current.theta >= hi) & (step > 0.0))
-            )
-            if not blocked.any():
-                break
-            free &= ~blocked
-        accepted = None
-        diag = np.diag(info).copy()
-        diag[diag <= 0.0] = 1.0
-        trials: list[NDArray[np.float64]] = [step, 0.5 * step, 0.25 * step]
-        for damping in (1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3, 1e4):
-            damped = np.zeros(p)
-            sub = info[np.ix_(free, free)] + damping * np.diag(diag[free])
-            damped[free] = np.linalg.solve(sub, grad[free])
-            trials.append(damped)
-        for trial in trials:
-            candidate = np.clip(current.theta + trial, lo, hi)
-            state = evaluate(candidate)
-            if state is None:
-                continue
-            j_new = cost(state.v, w)
-            if j_new <= j_current:
-                accepted = (state, j_new)
-                break
-        if accepted is None:
-            if _settled(current.v, r_diag, noise, fixed_weights, noise_tolerance):
-                converged = True
-                reason = "converged: no step lowers the cost further"
-            else:
-                reason = "no step lowered the cost (the model may be too far from the data)"
-            break
-        state, j_new = accepted
-        change = state.theta - current.theta
-        relative_cost = abs(j_current - j_new) / max(j_current, np.finfo(float).tiny)
+        free, step = _bounded_step(info, grad, current.theta, lo, hi, cutoff)
         m_inv_full, _ = _svd_inverse(info, cutoff)
         sigma = np.sqrt(np.maximum(np.diag(m_inv_full), 0.0))
-        scale = np.where(sigma > 0.0, sigma, np.maximum(np.abs(state.theta), 1.0))
-        small_step = bool((np.abs(change) <= math.sqrt(tolerance) * scale).all())
-        current, j_current = state, j_new
+        scale = np.where(sigma > 0.0, sigma, np.maximum(np.abs(current.theta), 1.0))
+        limit = math.sqrt(tolerance) * scale
+        # the Gauss-Newton model's own prediction of the decrease, ½ gᵀΔθ
+        predicted = 0.5 * float(grad @ step)
+        settled_theta = predicted <= tolerance * j_current and bool((np.abs(step) <= limit).all())
+        if not settled_theta:
+            accepted = None
+            smallest_rise = math.inf
+            for trial in _trial_steps(step, info, grad, free):
+                state = evaluate(np.clip(current.theta + trial, lo, hi))
+                if state is None:
+                    continue  # the model diverged there: a shorter step next
+                j_new = cost(state.v, w)
+                if j_new <= j_current:
+                    accepted = (state, j_new)
+                    break
+                smallest_rise = min(smallest_rise, j_new - j_current)
+            if accepted is None:
+                if smallest_rise <= tolerance * j_current:
+                    settled_theta = True  # at the minimum to within the differences' noise
+                else:
+                    reason = (
+                        "no step lowered the cost (the starting values may be too far from "
+                        "the data, or the model diverges near them)"
+                    )
+                    break
+            else:
+                state, j_new = accepted
+                change = state.theta - current.theta
+                relative_cost = (j_current - j_new) / max(j_current, np.finfo(float).tiny)
+                current, j_current = state, j_new
+                history.append(j_current)
+                settled_theta = relative_cost < tolerance and bool((np.abs(change) <= limit).all())
+        if not settled_theta:
+            continue
+        if fixed_weights is not None:
+            converged, reason = True, "converged"
+            break
+        # relaxation (SIDPAC oe, estrr): a new R once θ has converged for the current one
+        r_new = noise(current.v)
+        changed = float(np.max(np.abs(r_new - r_diag) / r_diag))
+        r_diag = r_new
+        if changed <= noise_tolerance:
+            converged, reason = True, "converged"
+            break
+        w = 1.0 / r_diag
+        noise_updates += 1
+        j_current = cost(current.v, w)  # J jumps with the new R; expected
         history.append(j_current)
-        if relative_cost < tolerance and small_step:
-            if fixed_weights is not None:
-                converged = True
-                reason = "converged"
-                break
-            r_new = noise(current.v)
-            changed = float(np.max(np.abs(r_new - r_diag) / r_diag))
-            if changed <= noise_tolerance:
-                r_diag = r_new
-                converged = True
-                reason = "converged"
-                break
-            # relaxation: a new R, the cost recomputed with it (J jumps; expected)
-            r_diag = r_new
-            w = 1.0 / r_diag
-            noise_updates += 1
-            j_current = cost(current.v, w)
-            history.append(j_current)
 
     theta = current.theta
     # final R from the residuals and M at θ̂ (SIDPAC oe's last step)
     r_final = noise(current.v)
     w_final = fixed_weights if fixed_weights is not None else 1.0 / r_final
-    # the sensitivities at θ̂ itself (the last ones were taken before the last step)
-    try:
-        _, s_final = model.sensitivities(theta)
-        s_final_arr = np.where(valid[:, :, None], np.asarray(s_final, dtype=float), 0.0)
-    except ModelDivergedError:
-        if s_current is None:
-            raise InputError("the model diverges when its sensitivities are computed") from None
+    # the sensitivities at θ̂ itself
+    if s_current is not None and s_theta is not None and np.array_equal(s_theta, theta):
         s_final_arr = s_current
-        reason = "the model diverged while its final sensitivities were computed"
-        converged = False
+    else:
+        try:
+            _, s_final = model.sensitivities(theta)
+            s_final_arr = np.where(valid[:, :, None], np.asarray(s_final, dtype=float), 0.0)
+        except ModelDivergedError:
+            if s_current is None:
+                raise InputError("the model diverges when its sensitivities are computed") from None
+            s_final_arr = s_current
+            reason = "the model diverged while its final sensitivities were computed"
+            converged = False
     ws = s_final_arr * w_final[None, :, None]
     info = np.einsum("iap,iaq->pq", ws, s_final_arr)
     m_inv, dropped = _svd_inverse(info, np.finfo(float).eps * max(n * n_o, p))
@@ -598,17 +592,52 @@ def fit_output_error(
     )
 
 
-def _settled(
-    v: NDArray[np.float64],
-    r_diag: NDArray[np.float64],
-    noise: object,
-    fixed_weights: NDArray[np.float64] | None,
-    noise_tolerance: float,
-) -> bool:
-    if fixed_weights is not None:
-        return True
-    r_new = noise(v)  # type: ignore[operator]
-    return bool(np.max(np.abs(r_new - r_diag) / r_diag) <= noise_tolerance)
+def _bounded_step(
+    info: NDArray[np.float64],
+    grad: NDArray[np.float64],
+    theta: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    cutoff: float,
+) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """The Gauss-Newton step M⁻¹g with the parameters held that sit on a bound it pushes past."""
+    p = theta.size
+    free = np.ones(p, dtype=bool)
+    step = np.zeros(p)
+    for _ in range(p + 1):
+        m_inv, _ = _svd_inverse(info[np.ix_(free, free)], cutoff)
+        step[:] = 0.0
+        step[free] = m_inv @ grad[free]
+        blocked = free & (((theta <= lo) & (step < 0.0)) | ((theta >= hi) & (step > 0.0)))
+        if not blocked.any():
+            break
+        free &= ~blocked
+    return free, step
+
+
+def _trial_steps(
+    step: NDArray[np.float64],
+    info: NDArray[np.float64],
+    grad: NDArray[np.float64],
+    free: NDArray[np.bool_],
+) -> list[NDArray[np.float64]]:
+    """The steps tried in turn: the full one, halved twice, then Levenberg-Marquardt damped.
+
+    The damped step solves (M + λ diag M) Δθ = g for λ = 1e-3 ... 1e4 (K&M ch. 6): it turns
+    from the Gauss-Newton direction to the (scaled) steepest descent and shortens.
+    """
+    trials = [step, 0.5 * step, 0.25 * step]
+    diag = np.diag(info).copy()
+    diag[diag <= 0.0] = 1.0
+    sub_info = info[np.ix_(free, free)]
+    for damping in (1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3, 1e4):
+        damped = np.zeros_like(step)
+        try:
+            damped[free] = np.linalg.solve(sub_info + damping * np.diag(diag[free]), grad[free])
+        except np.linalg.LinAlgError:
+            continue
+        trials.append(damped)
+    return trials
 
 
 def _warnings(
