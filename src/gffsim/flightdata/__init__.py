@@ -18,6 +18,7 @@ _SOURCES: dict[str, str] = {
     "find_gaps": "gffsim.flightdata.resample",
     "parse_column_map": "gffsim.flightdata.csvfile",
     "read_csv": "gffsim.flightdata.csvfile",
+    "read_flight_data": "gffsim.flightdata.read",
     "read_parquet": "gffsim.flightdata.csvfile",
     "write_csv": "gffsim.flightdata.csvfile",
     "write_parquet": "gffsim.flightdata.csvfile",
@@ -31,6 +32,7 @@ __all__ = [
     "find_gaps",
     "parse_column_map",
     "read_csv",
+    "read_flight_data",
     "read_parquet",
     "resample_series",
     "write_csv",
@@ -46,6 +48,7 @@ if TYPE_CHECKING:
         write_parquet,
     )
     from gffsim.flightdata.data import CHANNEL_UNITS, FlightData, Gap
+    from gffsim.flightdata.read import read_flight_data
     from gffsim.flightdata.resample import find_gaps, resample_series
 
 install(__name__, _SOURCES)
