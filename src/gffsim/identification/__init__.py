@@ -20,6 +20,12 @@ _SOURCES: dict[str, str] = {
     "colored_output_covariance": "gffsim.identification.output_error",
     "fit_output_error": "gffsim.identification.output_error",
     "StateSpaceModel": "gffsim.identification.state_space",
+    "PredictionCheck": "gffsim.identification.regression",
+    "RegressionResult": "gffsim.identification.regression",
+    "colored_covariance": "gffsim.identification.regression",
+    "least_squares": "gffsim.identification.regression",
+    "prediction_check": "gffsim.identification.regression",
+    "smoothed_first_sample": "gffsim.identification.regression",
 }
 
 __all__: list[str] = [
@@ -29,10 +35,16 @@ __all__: list[str] = [
     "ModelDivergedError",
     "OutputErrorModel",
     "OutputErrorResult",
+    "PredictionCheck",
+    "RegressionResult",
     "StateSpaceModel",
+    "colored_covariance",
     "colored_output_covariance",
     "fit_output_error",
     "identify_aircraft",
+    "least_squares",
+    "prediction_check",
+    "smoothed_first_sample",
 ]
 
 install(__name__, _SOURCES)
