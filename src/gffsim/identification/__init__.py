@@ -13,6 +13,9 @@ _SOURCES: dict[str, str] = {
     "AircraftIdentification": "gffsim.identification.aircraft_model",
     "AircraftModel": "gffsim.identification.aircraft_model",
     "identify_aircraft": "gffsim.identification.aircraft_model",
+    "synthetic_flight": "gffsim.identification.synthetic",
+    "updated_aircraft": "gffsim.identification.update",
+    "write_updated_aircraft": "gffsim.identification.update",
     "Estimate": "gffsim.identification.output_error",
     "ModelDivergedError": "gffsim.identification.output_error",
     "OutputErrorModel": "gffsim.identification.output_error",
@@ -45,6 +48,9 @@ __all__: list[str] = [
     "least_squares",
     "prediction_check",
     "smoothed_first_sample",
+    "synthetic_flight",
+    "updated_aircraft",
+    "write_updated_aircraft",
 ]
 
 install(__name__, _SOURCES)
