@@ -29,6 +29,8 @@ _SOURCES: dict[str, str] = {
     "least_squares": "gffsim.identification.regression",
     "prediction_check": "gffsim.identification.regression",
     "smoothed_first_sample": "gffsim.identification.regression",
+    "StepwiseResult": "gffsim.identification.stepwise",
+    "stepwise_regression": "gffsim.identification.stepwise",
 }
 
 __all__: list[str] = [
@@ -41,6 +43,7 @@ __all__: list[str] = [
     "PredictionCheck",
     "RegressionResult",
     "StateSpaceModel",
+    "StepwiseResult",
     "colored_covariance",
     "colored_output_covariance",
     "fit_output_error",

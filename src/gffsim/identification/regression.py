@@ -367,15 +367,15 @@ def least_squares(
         )
     complex_data = np.iscomplexobj(x) or np.iscomplexobj(zz)
     dtype = np.complex128 if complex_data else np.float64
-    x = x.astype(dtype, copy=False)
+    x_data = np.asarray(x, dtype=dtype)
     zz = zz.astype(dtype, copy=False)
-    for label, values in (("X", x), ("z", zz)):
+    for label, values in (("X", x_data), ("z", zz)):
         if not np.all(np.isfinite(values)):
             raise InputError(f"least_squares: {label} has NaN or infinite values")
     # the regressors as rows (p, N), contiguous: every product and transform below runs on them
     p = k + 1 if bias else k
     rows = np.empty((p, n), dtype=dtype)
-    rows[:k] = x.T
+    rows[:k] = x_data.T
     if bias:
         rows[k] = 1.0
         names = (*names, BIAS)
