@@ -51,6 +51,7 @@ __all__: list[str] = [
     "least_squares",
     "prediction_check",
     "smoothed_first_sample",
+    "stepwise_regression",
     "synthetic_flight",
     "updated_aircraft",
     "write_updated_aircraft",
