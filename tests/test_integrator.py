@@ -15,8 +15,8 @@ import pytest
 from gffsim import _numba
 from gffsim.aircraft.files import load_aircraft
 from gffsim.dynamics.kernel import kernel_parameters
-from gffsim.inputs import doublet
-from gffsim.integrator import fly_path, stage_times, step_grid
+from gffsim.inputs import Sampled, doublet, three_two_one_one
+from gffsim.integrator import fly_path, stage_commands, stage_times, step_grid
 from gffsim.trim import trim
 
 needs_numba = pytest.mark.skipif(not _numba.available(), reason="numba is not installed")
@@ -38,6 +38,34 @@ def test_stage_times_stay_inside_their_step():
     np.testing.assert_array_equal(start, grid[:-1])
     np.testing.assert_allclose(middle, 0.5 * (grid[:-1] + grid[1:]), rtol=1e-15)
     assert np.all(before_end < grid[1:]) and np.all(before_end == np.nextafter(grid[1:], 0))
+
+
+def test_a_grid_of_edges_no_longer_than_the_step_is_the_edges_themselves():
+    # a logged input at the step rate: one step per sample interval, the samples as the grid
+    edges = np.concatenate((np.arange(0.0, 5.0, 0.01), [5.0]))
+    grid = step_grid(edges, 0.01)
+    np.testing.assert_array_equal(grid, edges)
+    # one span a little longer than the step is cut in two, as the general rule says
+    grid = step_grid(np.array([0.0, 0.01, 0.025]), 0.01)
+    np.testing.assert_allclose(grid, [0.0, 0.01, 0.0175, 0.025], rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "signal",
+    [
+        three_two_one_one(0.02, 1.0, 0.3),
+        Sampled(np.arange(0.0, 3.0, 0.1), np.sin(np.arange(30.0)), "zoh"),
+        Sampled(np.arange(0.0, 3.0, 0.1), np.sin(np.arange(30.0)), "linear"),
+    ],
+    ids=["3-2-1-1", "samples held", "samples interpolated"],
+)
+def test_the_stage_commands_are_the_signal_at_each_stage_time(signal):
+    # a held signal is read once per step; the result must equal reading it at all three
+    # stage times, since every breakpoint is a step end
+    edges = np.union1d([0.0, 4.0], signal.breakpoints_s)
+    grid = step_grid(edges, 0.0125)
+    expected = np.column_stack([signal(times) for times in stage_times(grid)])
+    np.testing.assert_array_equal(stage_commands(signal, grid), expected)
 
 
 def _doublet_path(compiled: bool):

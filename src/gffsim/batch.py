@@ -53,7 +53,12 @@ from gffsim.dynamics.kernel import (
 from gffsim.dynamics.longitudinal import STATE_NAMES
 from gffsim.errors import InputError
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
-from gffsim.integrator import SERVO_STEP_LAGS, batch_loop_numpy, stage_times, step_grid
+from gffsim.integrator import (
+    SERVO_STEP_LAGS,
+    batch_loop_numpy,
+    stage_commands,
+    step_grid,
+)
 from gffsim.trim import TrimResult
 
 __all__ = [
@@ -442,9 +447,8 @@ def simulate_batch(
     grid = step_grid(np.concatenate(([0.0], inner, [float(duration_s)])), step_s)
     steps = grid.size - 1
     commands = np.empty((1, steps, 3, 2))
-    for s, times in enumerate(stage_times(grid)):
-        commands[0, :, s, 0] = elevator_signal(times)
-        commands[0, :, s, 1] = thrust_signal(times)
+    commands[0, :, :, 0] = stage_commands(elevator_signal, grid)
+    commands[0, :, :, 1] = stage_commands(thrust_signal, grid)
 
     history_points = steps // int(history_every) + 1
     slot = np.full(count, -1, dtype=np.int64)

@@ -142,6 +142,11 @@ class PiecewiseConstant:
     __rmul__ = __mul__
 
     @property
+    def held(self) -> bool:
+        """Always True: the signal holds each level until the next breakpoint."""
+        return True
+
+    @property
     def _named(self) -> bool:
         """True when ``parts`` describes the whole signal (zero counts as described)."""
         return bool(self.parts) or not self.levels
@@ -375,6 +380,11 @@ class Sampled:
         return Sampled(self.time_s, factor * self.values, self.interpolation, self.source)
 
     __rmul__ = __mul__
+
+    @property
+    def held(self) -> bool:
+        """True for zero-order hold: the value holds from each sample until the next."""
+        return self.interpolation == "zoh"
 
     @property
     def breakpoints_s(self) -> NDArray[np.float64]:

@@ -57,6 +57,7 @@ __all__ = [
     "batch_loop_numpy",
     "fly_path",
     "path_loop",
+    "stage_commands",
     "stage_times",
     "step_grid",
 ]
@@ -93,6 +94,8 @@ def step_grid(edges_s: NDArray[np.float64], max_step_s: float) -> NDArray[np.flo
     """
     edges = np.asarray(edges_s, dtype=float)
     spans = np.maximum(np.ceil(np.diff(edges) / max_step_s * (1 - 1e-12)), 1).astype(np.int64)
+    if np.all(spans == 1):  # every span one step (a logged input at the step rate)
+        return edges.copy()
     span = np.repeat(np.arange(spans.size), spans)
     first = np.cumsum(spans) - spans  # index of each span's first step
     within = np.arange(span.size) - first[span]
@@ -121,6 +124,33 @@ def stage_times(
     starts, ends = grid_s[:-1], grid_s[1:]
     before_end = np.nextafter(ends, -np.inf)
     return starts, np.minimum(starts + 0.5 * (ends - starts), before_end), before_end
+
+
+def stage_commands(signal: Any, grid_s: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A signal at each step's three input stages (:func:`stage_times`), shape ``(n, 3)``.
+
+    A signal that is held between its breakpoints (a :class:`~gffsim.inputs.PiecewiseConstant`,
+    a zero-order-hold :class:`~gffsim.inputs.Sampled`) is read once per step, at its start:
+    the grid has every breakpoint as a step end, so the step's other stages see the same value.
+    Any other signal is read at all three stage times.
+
+    Parameters
+    ----------
+    signal
+        The input, a callable of time [s] (:mod:`gffsim.inputs`).
+    grid_s
+        Step ends [s], shape ``(n + 1,)``, with every breakpoint of ``signal`` inside the
+        grid's span among them.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n, 3)``, in the signal's unit.
+    """
+    if getattr(signal, "held", False):
+        held = signal(grid_s[:-1])
+        return np.repeat(held[:, None], 3, axis=1)
+    return np.column_stack([signal(times) for times in stage_times(grid_s)])
 
 
 def _extremes(high: Any, low: Any, y: Any) -> Any:

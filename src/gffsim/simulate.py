@@ -642,8 +642,9 @@ def simulate(
         return (u_base[Input.ELEVATOR] + elevator_signal(time_s), power_base + power_signal(time_s))
 
     layout = VehicleLayout.of(setup)
-    switch_times = np.union1d(
-        np.union1d(elevator_signal.breakpoints_s, power_signal.breakpoints_s),
+    switch_times = _switch_times(
+        elevator_signal.breakpoints_s,
+        power_signal.breakpoints_s,
         [b for g in setup.gusts for b in g.breakpoints_s]
         + ([setup.turbulence_ramp_s] if setup.turbulence is not None else []),
     )
@@ -857,6 +858,17 @@ def _fixed_step_limit(aircraft: Aircraft, setup: FlightTestSetup, x0: NDArray[np
     return limit
 
 
+def _switch_times(*sets: ArrayLike) -> NDArray[np.float64]:
+    """The sorted union of several sets of switch times [s]. A single non-empty set that is
+    strictly increasing already (an input's breakpoints) is taken as it is: a logged input's
+    thousands of samples need no sort."""
+    given = [np.asarray(times, dtype=float).reshape(-1) for times in sets]
+    filled = [times for times in given if times.size]
+    if len(filled) == 1 and np.all(np.diff(filled[0]) > 0):
+        return filled[0]
+    return np.unique(np.concatenate(given))
+
+
 def _fixed_steps(
     aircraft: Aircraft, setup: FlightTestSetup, x0: NDArray[np.float64], edges: NDArray[np.float64]
 ) -> NDArray[np.int64]:
@@ -894,6 +906,8 @@ class _FixedStepTrajectory:
 
     def __call__(self, time_s: NDArray[np.float64]) -> NDArray[np.float64]:
         t = np.asarray(time_s, dtype=float)
+        if _grid_prefix(t, self.grid_s):  # the output times are the first step ends
+            return self.states[: t.size].copy()
         count = self.grid_s.size - 1
         index = np.clip(np.searchsorted(self.grid_s, t, side="right") - 1, 0, max(count - 1, 0))
         if count == 0:
@@ -921,8 +935,21 @@ class _FixedStepTrajectory:
         return out
 
 
+def _grid_prefix(time_s: NDArray[np.float64], grid_s: NDArray[np.float64]) -> bool:
+    """True when the times are the grid's first step ends, each within 1e-9 of a step (the
+    common case of output samples at the step rate: no search is needed)."""
+    if time_s.ndim != 1 or not 0 < time_s.size <= grid_s.size:
+        return False
+    if grid_s.size == 1:
+        return bool(time_s[0] == grid_s[0])
+    tolerance = _ON_GRID * float(np.min(np.diff(grid_s)))
+    return bool(np.all(np.abs(time_s - grid_s[: time_s.size]) <= tolerance))
+
+
 def _on_grid(time_s: NDArray[np.float64], grid_s: NDArray[np.float64]) -> bool:
     """True when every time is within 1e-9 of a step of some step end."""
+    if _grid_prefix(time_s, grid_s):
+        return True
     after = np.clip(np.searchsorted(grid_s, time_s), 1, grid_s.size - 1)
     step = grid_s[after] - grid_s[after - 1]
     gap = np.minimum(grid_s[after] - time_s, time_s - grid_s[after - 1])
@@ -973,13 +1000,12 @@ def _integrate_compiled(
     reason and the stop time [s].
     """
     from gffsim import _numba
-    from gffsim.integrator import fly_path, stage_times
+    from gffsim.integrator import fly_path, stage_commands
 
     steps = grid_s.size - 1
     commands = np.empty((steps, 3, 2))
-    for k, times in enumerate(stage_times(grid_s)):
-        commands[:, k, 0] = signals[0](times)
-        commands[:, k, 1] = signals[1](times)
+    commands[:, :, 0] = stage_commands(signals[0], grid_s)
+    commands[:, :, 1] = stage_commands(signals[1], grid_s)
     gusts = None
     if wind is not None:
         times = np.empty(2 * steps + 1)

@@ -237,7 +237,15 @@ def air_relative(airspeed_mps: Any, alpha_rad: Any, gust_u_mps: Any, gust_w_mps:
     tuple
         V_air [m/s], alpha_air [rad], cos and sin of alpha_air [-], cos and sin of alpha [-].
     """
-    cos_alpha, sin_alpha = np.cos(alpha_rad), np.sin(alpha_rad)
+    return _air_relative_from(
+        airspeed_mps, np.cos(alpha_rad), np.sin(alpha_rad), gust_u_mps, gust_w_mps
+    )
+
+
+def _air_relative_from(
+    airspeed_mps: Any, cos_alpha: Any, sin_alpha: Any, gust_u_mps: Any, gust_w_mps: Any
+) -> Any:
+    """:func:`air_relative` from the cosine and sine of the inertial alpha."""
     u_air = airspeed_mps * cos_alpha - gust_u_mps
     w_air = airspeed_mps * sin_alpha - gust_w_mps
     speed = np.sqrt(u_air * u_air + w_air * w_air)
@@ -326,13 +334,19 @@ def rigid_rates_from_loads(z: Any, air: Any, loads: Any, mass_kg: Any, p: Any) -
     tuple
         The six derivatives of :func:`rigid_rates`.
     """
-    airspeed, alpha, theta, pitch_rate = z[0], z[1], z[2], z[3]
+    gamma = z[2] - z[1]
+    return _rigid_rates_with(z, air, loads, mass_kg, p, np.cos(gamma), np.sin(gamma))
+
+
+def _rigid_rates_with(
+    z: Any, air: Any, loads: Any, mass_kg: Any, p: Any, cos_gamma: Any, sin_gamma: Any
+) -> Any:
+    """:func:`rigid_rates_from_loads` given the cosine and sine of gamma = theta - alpha."""
+    airspeed, pitch_rate = z[0], z[3]
     force_x, force_z, moment = loads[0], loads[1], loads[2]
     cos_alpha, sin_alpha = air[4], air[5]  # of the inertial alpha, from flow()
     along = force_x * cos_alpha + force_z * sin_alpha  # thrust cos(alpha) - drag, still air
     normal = force_z * cos_alpha - force_x * sin_alpha  # -thrust sin(alpha) - lift, still air
-    gamma = theta - alpha
-    sin_gamma, cos_gamma = np.sin(gamma), np.cos(gamma)
     return (
         along / mass_kg - GRAVITY_MPS2 * sin_gamma,  # eq 9
         pitch_rate + (normal / mass_kg + GRAVITY_MPS2 * cos_gamma) / airspeed,  # eq 10
@@ -448,6 +462,46 @@ def flow(z: Any, gust_u_mps: Any, gust_w_mps: Any, windy: bool) -> Any:
     return still_air(z[0], z[1])
 
 
+# reciprocal factorials of the series in _turned
+_INV_6, _INV_24, _INV_120, _INV_720 = 1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0
+_INV_5040, _INV_40320, _INV_362880 = 1.0 / 5040.0, 1.0 / 40320.0, 1.0 / 362880.0
+
+
+def angles(z: Any) -> Any:
+    """``(cos alpha, sin alpha, cos gamma, sin gamma)`` of a state, gamma = theta - alpha."""
+    gamma = z[2] - z[1]
+    return np.cos(z[1]), np.sin(z[1]), np.cos(gamma), np.sin(gamma)
+
+
+def _turned(cos_a: Any, sin_a: Any, delta: Any) -> Any:
+    """cos and sin of a + delta from those of a, by the angle-addition formulas with the Taylor
+    series of cos(delta) to delta^8 and sin(delta) to delta^9 (Horner form, multiplications
+    only). The first terms left out, delta^10/10! and delta^11/11!, are below 1e-16 for
+    |delta| < 0.06 rad (3e-14 at 0.2 rad); an RK4 stage of 10 ms turns alpha or gamma by a few
+    milliradians."""
+    d2 = delta * delta
+    cos_d = 1.0 - d2 * (0.5 - d2 * (_INV_24 - d2 * (_INV_720 - d2 * _INV_40320)))
+    sin_d = delta * (1.0 - d2 * (_INV_6 - d2 * (_INV_120 - d2 * (_INV_5040 - d2 * _INV_362880))))
+    return cos_a * cos_d - sin_a * sin_d, sin_a * cos_d + cos_a * sin_d
+
+
+def angles_near(z: Any, z_ref: Any, trig_ref: Any) -> Any:
+    """:func:`angles` of ``z`` from those of a nearby state ``z_ref`` (``trig_ref``), without
+    evaluating a trigonometric function: the RK4 stages turn alpha and gamma by small angles
+    from the step's start (:func:`_turned`). Agrees with :func:`angles` to a few units in the
+    last place."""
+    cos_alpha, sin_alpha = _turned(trig_ref[0], trig_ref[1], z[1] - z_ref[1])
+    cos_gamma, sin_gamma = _turned(trig_ref[2], trig_ref[3], (z[2] - z[1]) - (z_ref[2] - z_ref[1]))
+    return cos_alpha, sin_alpha, cos_gamma, sin_gamma
+
+
+def _flow_with(z: Any, trig: Any, gust_u_mps: Any, gust_w_mps: Any, windy: bool) -> Any:
+    """:func:`flow` given the state's :func:`angles`."""
+    if windy:
+        return _air_relative_from(z[0], trig[0], trig[1], gust_u_mps, gust_w_mps)
+    return z[0], z[1], trig[0], trig[1], trig[0], trig[1]
+
+
 def _shifted(z: Any, scale: Any, k: Any) -> Any:
     """z + scale * k, element by element, for nine-element tuples."""
     return (
@@ -559,9 +613,39 @@ def vehicle_rates_loads(
     tuple
         The nine derivatives of :func:`vehicle_rates`, and the loads [N, N, N m].
     """
+    gamma = z[2] - z[1]
+    return _vehicle_rates_with(
+        z,
+        air,
+        np.cos(gamma),
+        np.sin(gamma),
+        elevator_command,
+        power_command,
+        density_kgpm3,
+        servo,
+        engine,
+        burn_fuel,
+        p,
+    )
+
+
+def _vehicle_rates_with(
+    z: Any,
+    air: Any,
+    cos_gamma: Any,
+    sin_gamma: Any,
+    elevator_command: Any,
+    power_command: Any,
+    density_kgpm3: Any,
+    servo: bool,
+    engine: bool,
+    burn_fuel: bool,
+    p: Any,
+) -> Any:
+    """:func:`vehicle_rates_loads` given the cosine and sine of gamma = theta - alpha."""
     elevator, thrust = applied(z, elevator_command, power_command, servo, engine)
     loads = body_loads(z, air, elevator, thrust, density_kgpm3, p)
-    rigid = rigid_rates_from_loads(z, air, loads, p[P_MASS] - z[8], p)
+    rigid = _rigid_rates_with(z, air, loads, p[P_MASS] - z[8], p, cos_gamma, sin_gamma)
     surface_rate = 0.0 * z[6]
     if servo:
         surface_rate = servo_rate(
@@ -692,11 +776,17 @@ def rk4_step_from(
     curve = 0.5 * (first * first + second)
     # the three stages are written out: a shared stage function, called three times, made the
     # compiled batch 20-50 % slower per step (measured; numba passes the tuples through a call)
+    # stages 2-4 turn alpha and gamma by small angles from the start: their cosines and sines
+    # follow by angle addition (angles_near), 12 of a step's 16 trigonometric calls saved
+    trig = angles(z)
     z2 = _shifted(z, half, k1)
     rise = z2[4] - z[4]
-    k2 = vehicle_rates(
+    trig2 = angles_near(z2, z, trig)
+    k2 = _vehicle_rates_with(
         z2,
-        flow(z2, gust_u[1], gust_w[1], windy),
+        _flow_with(z2, trig2, gust_u[1], gust_w[1], windy),
+        trig2[2],
+        trig2[3],
         elevator[1],
         power[1],
         rho * (1.0 + rise * (first + curve * rise)),
@@ -704,12 +794,15 @@ def rk4_step_from(
         engine,
         burn,
         p,
-    )
+    )[0]
     z3 = _shifted(z, half, k2)
     rise = z3[4] - z[4]
-    k3 = vehicle_rates(
+    trig3 = angles_near(z3, z, trig)
+    k3 = _vehicle_rates_with(
         z3,
-        flow(z3, gust_u[1], gust_w[1], windy),
+        _flow_with(z3, trig3, gust_u[1], gust_w[1], windy),
+        trig3[2],
+        trig3[3],
         elevator[1],
         power[1],
         rho * (1.0 + rise * (first + curve * rise)),
@@ -717,12 +810,15 @@ def rk4_step_from(
         engine,
         burn,
         p,
-    )
+    )[0]
     z4 = _shifted(z, step_s, k3)
     rise = z4[4] - z[4]
-    k4 = vehicle_rates(
+    trig4 = angles_near(z4, z, trig)
+    k4 = _vehicle_rates_with(
         z4,
-        flow(z4, gust_u[2], gust_w[2], windy),
+        _flow_with(z4, trig4, gust_u[2], gust_w[2], windy),
+        trig4[2],
+        trig4[3],
         elevator[2],
         power[2],
         rho * (1.0 + rise * (first + curve * rise)),
@@ -730,7 +826,7 @@ def rk4_step_from(
         engine,
         burn,
         p,
-    )
+    )[0]
     sixth = step_s / 6.0
     z_new = (
         z[0] + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
