@@ -23,23 +23,36 @@ _SOURCES: dict[str, str] = {
     "write_csv": "gffsim.flightdata.csvfile",
     "write_parquet": "gffsim.flightdata.csvfile",
     "resample_series": "gffsim.flightdata.resample",
+    "LogSummary": "gffsim.flightdata.logsummary",
+    "log_summary": "gffsim.flightdata.ardupilot",
+    "read_dataflash": "gffsim.flightdata.ardupilot",
+    "read_ulog": "gffsim.flightdata.px4",
+    "ulog_summary": "gffsim.flightdata.px4",
+    "write_dataflash": "gffsim.flightdata.dataflash",
 }
 
 __all__ = [
     "CHANNEL_UNITS",
     "FlightData",
     "Gap",
+    "LogSummary",
     "find_gaps",
+    "log_summary",
     "parse_column_map",
     "read_csv",
+    "read_dataflash",
     "read_flight_data",
     "read_parquet",
+    "read_ulog",
     "resample_series",
+    "ulog_summary",
     "write_csv",
+    "write_dataflash",
     "write_parquet",
 ]
 
 if TYPE_CHECKING:
+    from gffsim.flightdata.ardupilot import log_summary, read_dataflash
     from gffsim.flightdata.csvfile import (
         parse_column_map,
         read_csv,
@@ -48,6 +61,9 @@ if TYPE_CHECKING:
         write_parquet,
     )
     from gffsim.flightdata.data import CHANNEL_UNITS, FlightData, Gap
+    from gffsim.flightdata.dataflash import write_dataflash
+    from gffsim.flightdata.logsummary import LogSummary
+    from gffsim.flightdata.px4 import read_ulog, ulog_summary
     from gffsim.flightdata.read import read_flight_data
     from gffsim.flightdata.resample import find_gaps, resample_series
 
