@@ -53,6 +53,7 @@ __all__ = [
     "ESTIMABLE",
     "AircraftIdentification",
     "AircraftModel",
+    "check_estimate_names",
     "identify_aircraft",
 ]
 
@@ -109,6 +110,24 @@ def _first_value(time_s: NDArray[np.float64], values: NDArray[np.float64]) -> fl
         return float(values[0])
     _slope, intercept = np.polyfit(time_s[inside] - time_s[0], values[inside], 1)
     return float(intercept)
+
+
+def check_estimate_names(names: Sequence[str]) -> None:
+    """Refuse a name ``estimate`` does not know, listing the known ones.
+
+    Parameters
+    ----------
+    names
+        Names to estimate.
+
+    Raises
+    ------
+    InputError
+        One line naming the first unknown name, a close match, and :data:`ESTIMABLE`.
+    """
+    for name in names:
+        if name not in ESTIMABLE:
+            raise _unknown(name)
 
 
 def _unknown(name: str) -> InputError:
