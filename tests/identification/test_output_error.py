@@ -279,6 +279,19 @@ def test_a_parameter_the_outputs_ignore_is_unidentifiable():
     np.testing.assert_allclose(result.theta[:3], np.linalg.lstsq(x[:, :3], z, rcond=None)[0])
 
 
+def test_an_exactly_collinear_pair_is_unidentifiable_whatever_the_units():
+    rng, x = regressors()
+    # the second is the first in other units (×1e4): only their combination is determined
+    x = np.column_stack([x, 1e4 * x[:, 1]])
+    z = x[:, :3] @ [1.0, 2.0, 3.0] + 0.1 * rng.normal(size=x.shape[0])
+    result = fit_output_error(Linear(x, ["a", "b", "c", "b_scaled"]), z[:, None], np.zeros(4))
+    lines = [line for line in result.warnings if "cannot be identified" in line]
+    assert [line.split()[0] for line in lines] == ["b", "b_scaled"]
+    # the combination is still fitted: the outputs equal the three-parameter fit's
+    ols, _, _, _ = np.linalg.lstsq(x[:, :3], z, rcond=None)
+    np.testing.assert_allclose(result.outputs[:, 0], x[:, :3] @ ols, atol=1e-6)
+
+
 def test_a_bound_holds_the_parameter_and_the_rest_fit_around_it():
     rng, x = regressors()
     z = x @ [1.0, -2.0, 0.5] + 0.1 * rng.normal(size=x.shape[0])

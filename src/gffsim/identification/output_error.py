@@ -42,7 +42,11 @@ __all__ = [
 
 # above this |r| two estimates are reported as correlated (Klein & Morelli ch. 6 use 0.9)
 CORRELATION_LIMIT = 0.9
-# a parameter whose share of a direction the SVD inverse dropped exceeds this is unidentifiable
+# Unidentifiable: the information matrix scaled to a unit diagonal (so that units do not matter)
+# has a singular value under SINGULAR_LIMIT of its largest (for two parameters, |r| > 1 − 2e-8),
+# and the parameter's share of that direction exceeds NULL_DIRECTION_SHARE; or the outputs do not
+# depend on the parameter at all.
+SINGULAR_LIMIT = 1e-8
 NULL_DIRECTION_SHARE = 0.1
 
 
@@ -338,8 +342,10 @@ def fit_output_error(
         Bounds on θ (p,) or one number for all; ±inf (the default) for none.
     segments
         (start, stop) sample ranges of the manoeuvres when the rows of ``measured`` join several
-        (each ``stop`` exclusive); the colored-residual correction is then made per manoeuvre.
-        None: one manoeuvre.
+        (each ``stop`` exclusive); the colored-residual correction is then made per manoeuvre
+        (residuals of different manoeuvres are taken as uncorrelated). None: the model's own
+        ``segments`` attribute if it has one (:class:`StateSpaceModel` does), else one
+        manoeuvre.
     max_iterations
         Gauss-Newton iterations at most (1 to 10000).
     tolerance
@@ -394,6 +400,8 @@ def fit_output_error(
     if not 1e-6 <= float(noise_tolerance) <= 1.0:
         raise InputError(f"noise_tolerance must be 1e-6 to 1, not {noise_tolerance}")
     n, n_o = z.shape
+    if np.isinf(z).any():
+        raise InputError("measured has an infinite value; mark a missing sample with NaN")
     valid = np.isfinite(z)
     counts = valid.sum(axis=0)
     for j in range(n_o):
@@ -407,6 +415,8 @@ def fit_output_error(
     if (lo > hi).any():
         raise InputError("a lower bound is above its upper bound")
     theta = np.clip(theta, lo, hi)
+    if segments is None:
+        segments = getattr(model, "segments", None)  # a model of several manoeuvres knows them
     spans = _segments(segments, n)
     fixed_weights = None
     if weights is not None:
@@ -545,7 +555,8 @@ def fit_output_error(
             converged = False
     ws = s_final_arr * w_final[None, :, None]
     info = np.einsum("iap,iaq->pq", ws, s_final_arr)
-    m_inv, dropped = _svd_inverse(info, np.finfo(float).eps * max(n * n_o, p))
+    # SIDPAC misvd's default cut-off for the final covariance
+    m_inv, _ = _svd_inverse(info, np.finfo(float).eps * max(n * n_o, p))
     if fixed_weights is not None:
         middle = np.einsum("iap,iaq->pq", ws * r_final[None, :, None], ws)
         cov_white = m_inv @ middle @ m_inv
@@ -570,7 +581,7 @@ def fit_output_error(
         correlation = cov_white / np.outer(std_white, std_white)
     correlation = np.where(np.isfinite(correlation), correlation, 0.0)
     np.fill_diagonal(correlation, 1.0)
-    notes = _warnings(names, theta, std, correlation, dropped, np.diag(info), lo, hi)
+    notes = _warnings(names, theta, std, correlation, _weak_directions(info), lo, hi)
     return OutputErrorResult(
         theta=theta.copy(),
         names=names,
@@ -640,13 +651,32 @@ def _trial_steps(
     return trials
 
 
+def _weak_directions(info: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Unit vectors (p, k) of the directions the data hardly inform; a zero column of M is one.
+
+    From the SVD of M scaled to a unit diagonal: the singular vectors whose singular value is
+    under SINGULAR_LIMIT of the largest, and e_j for every parameter with M_jj = 0.
+    """
+    p = info.shape[0]
+    diag = np.diag(info)
+    live = diag > 0.0
+    vectors = [np.eye(p)[j] for j in np.flatnonzero(~live)]
+    if live.any():
+        root = np.sqrt(diag[live])
+        _, singular, vt = np.linalg.svd(info[np.ix_(live, live)] / np.outer(root, root))
+        for k in np.flatnonzero(singular < SINGULAR_LIMIT * singular[0]):
+            vector = np.zeros(p)
+            vector[live] = vt[k]
+            vectors.append(vector)
+    return np.array(vectors).T if vectors else np.zeros((p, 0))
+
+
 def _warnings(
     names: tuple[str, ...],
     theta: NDArray[np.float64],
     std: NDArray[np.float64],
     correlation: NDArray[np.float64],
-    dropped: NDArray[np.float64],
-    info_diag: NDArray[np.float64],
+    weak: NDArray[np.float64],
     lo: NDArray[np.float64],
     hi: NDArray[np.float64],
 ) -> list[str]:
@@ -659,12 +689,9 @@ def _warnings(
                     f"{names[a]} and {names[b]} are correlated (r = {correlation[a, b]:+.3f}); "
                     "the data hardly separate them"
                 )
-    unidentifiable = set()
-    for j in range(p):
-        if info_diag[j] <= 0.0:
-            unidentifiable.add(j)
-        elif dropped.size and float(np.max(np.abs(dropped[j]))) > NULL_DIRECTION_SHARE:
-            unidentifiable.add(j)
+    unidentifiable = {
+        j for j in range(p) if weak.size and np.max(np.abs(weak[j])) > NULL_DIRECTION_SHARE
+    }
     for j in sorted(unidentifiable):
         notes.append(
             f"{names[j]} cannot be identified from these data (the outputs do not depend on it, "
