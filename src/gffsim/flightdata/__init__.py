@@ -16,6 +16,7 @@ _SOURCES: dict[str, str] = {
     "FlightData": "gffsim.flightdata.data",
     "Gap": "gffsim.flightdata.data",
     "find_gaps": "gffsim.flightdata.resample",
+    "nondimensional_pitch_rate": "gffsim.flightdata.derived",
     "parse_column_map": "gffsim.flightdata.csvfile",
     "read_csv": "gffsim.flightdata.csvfile",
     "read_flight_data": "gffsim.flightdata.read",
@@ -23,6 +24,8 @@ _SOURCES: dict[str, str] = {
     "write_csv": "gffsim.flightdata.csvfile",
     "write_parquet": "gffsim.flightdata.csvfile",
     "resample_series": "gffsim.flightdata.resample",
+    "smoothed_derivative": "gffsim.flightdata.smoothing",
+    "with_derived": "gffsim.flightdata.derived",
     "LogSummary": "gffsim.flightdata.logsummary",
     "log_summary": "gffsim.flightdata.ardupilot",
     "read_dataflash": "gffsim.flightdata.ardupilot",
@@ -38,6 +41,7 @@ __all__ = [
     "LogSummary",
     "find_gaps",
     "log_summary",
+    "nondimensional_pitch_rate",
     "parse_column_map",
     "read_csv",
     "read_dataflash",
@@ -45,7 +49,9 @@ __all__ = [
     "read_parquet",
     "read_ulog",
     "resample_series",
+    "smoothed_derivative",
     "ulog_summary",
+    "with_derived",
     "write_csv",
     "write_dataflash",
     "write_parquet",
@@ -62,9 +68,11 @@ if TYPE_CHECKING:
     )
     from gffsim.flightdata.data import CHANNEL_UNITS, FlightData, Gap
     from gffsim.flightdata.dataflash import write_dataflash
+    from gffsim.flightdata.derived import nondimensional_pitch_rate, with_derived
     from gffsim.flightdata.logsummary import LogSummary
     from gffsim.flightdata.px4 import read_ulog, ulog_summary
     from gffsim.flightdata.read import read_flight_data
     from gffsim.flightdata.resample import find_gaps, resample_series
+    from gffsim.flightdata.smoothing import smoothed_derivative
 
 install(__name__, _SOURCES)

@@ -33,8 +33,8 @@ from numpy.typing import NDArray
 
 from gffsim.errors import InputError, shown
 from gffsim.fileio import atomic_path, atomic_text_writer, check_regular_input, read_text_input
-from gffsim.flightdata.data import CHANNEL_UNITS, FlightData, Gap
-from gffsim.flightdata.resample import resample_series
+from gffsim.flightdata.data import CHANNEL_UNITS, FlightData
+from gffsim.flightdata.resample import missing_gaps, resample_series
 
 __all__ = [
     "MIN_SAMPLES",
@@ -535,7 +535,7 @@ def _on_one_grid(
     uniform = bool(np.all(np.abs(steps - median) <= 1e-6 * median))
     if uniform and rate_hz is None:
         # keep the file's samples; each run of empty cells is a gap between its neighbours
-        gaps = [gap for name, values in channels.items() for gap in _nan_runs(name, time_s, values)]
+        gaps = [g for name, values in channels.items() for g in missing_gaps(name, time_s, values)]
         for name, values in channels.items():
             if np.all(np.isnan(values)):
                 raise InputError(f"{label}: column {origins[name]} has no values")
@@ -560,14 +560,3 @@ def _on_one_grid(
         notes=(*notes, *extra),
         origins=origins,
     )
-
-
-def _nan_runs(name: str, time_s: NDArray[np.float64], values: NDArray[np.float64]) -> list[Gap]:
-    missing = np.isnan(values).astype(np.int8)
-    edges = np.diff(np.concatenate([[0], missing, [0]]))
-    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)  # [start, end)
-    last = time_s.size - 1
-    return [
-        Gap(name, float(time_s[max(int(i) - 1, 0)]), float(time_s[min(int(j), last)]))
-        for i, j in zip(starts, ends, strict=True)
-    ]

@@ -19,7 +19,14 @@ from numpy.typing import ArrayLike, NDArray
 from gffsim.errors import InputError, shown
 from gffsim.flightdata.data import FlightData, Gap
 
-__all__ = ["DEFAULT_GAP_FACTOR", "MAX_SAMPLES", "find_gaps", "nice_rate", "resample_series"]
+__all__ = [
+    "DEFAULT_GAP_FACTOR",
+    "MAX_SAMPLES",
+    "find_gaps",
+    "missing_gaps",
+    "nice_rate",
+    "resample_series",
+]
 
 # A channel is in a gap where it has no sample for longer than this many times its own median
 # sample interval (when max_gap_s is not given). Five intervals tolerate the jitter and the
@@ -64,6 +71,35 @@ def find_gaps(
     steps = np.diff(times)
     where = np.flatnonzero(steps > limit)
     return tuple(Gap(channel, float(times[i]), float(times[i + 1])) for i in where)
+
+
+def missing_gaps(channel: str, time_s: ArrayLike, values: ArrayLike) -> tuple[Gap, ...]:
+    """The gaps of a channel already on a time base: its runs of NaN samples.
+
+    Parameters
+    ----------
+    channel
+        The channel's name, put in each :class:`Gap`.
+    time_s
+        Sample times [s], shape ``(N,)``.
+    values
+        The channel's samples, shape ``(N,)``; NaN where it has none.
+
+    Returns
+    -------
+    tuple of Gap
+        One per run of NaN, from the last finite sample before it to the first after it (the
+        first or last sample time when the run touches an end of the record).
+    """
+    times = np.asarray(time_s, dtype=np.float64)
+    missing = np.isnan(np.asarray(values, dtype=np.float64)).astype(np.int8)
+    edges = np.diff(np.concatenate([[0], missing, [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)  # [start, end)
+    last = times.size - 1
+    return tuple(
+        Gap(channel, float(times[max(int(i) - 1, 0)]), float(times[min(int(j), last)]))
+        for i, j in zip(starts, ends, strict=True)
+    )
 
 
 def resample_series(
