@@ -319,7 +319,10 @@ _LIST_BOUNDS = {  # what fields_markdown says of the list fields
     f"{PWM_RANGE.text(unit=False)}",
     "deflection_deg": f"as many values as pwm_us, each {_DEFLECTION_RANGE.text(unit=False)}",
 }
-_RCOU_CHANNEL = r"^RCOU\.C([1-9]|1[0-9]|2[0-9]|3[0-2])$"
+_RCOU_CHANNEL = (
+    r"^(RCOU\.C([1-9]|[12][0-9]|3[0-2])"  # ArduPilot servo output n
+    r"|actuator_outputs(\[[0-3]\])?\.output\[([0-9]|1[0-5])\])$"  # PX4 output (instance)
+)
 # list elements as their own type, so that the schema walk (and its range tests) treat the list
 # as one field; each element is checked against its range by _each_in
 _PulseWidth = NewType("_PulseWidth", float)
@@ -351,8 +354,8 @@ class _ElevatorCalibrationSection(_Section):
     )
     channel: Annotated[str, Field(pattern=_RCOU_CHANNEL)] | None = Field(
         default=None,
-        description='the servo output of the elevator in an ArduPilot log, "RCOU.C2"; '
-        "absent: found from the log's SERVOn_FUNCTION",
+        description='the servo output of the elevator: "RCOU.C2" in an ArduPilot log '
+        '(absent: found from its SERVOn_FUNCTION), "actuator_outputs.output[5]" in a PX4 log',
     )
 
     @model_validator(mode="after")

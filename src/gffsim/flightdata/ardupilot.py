@@ -90,7 +90,7 @@ DATAFLASH_CARRIERS: Mapping[str, str] = {
     "pitch_rate_radps": "IMU.GyrY",
     "altitude_m": "POS.Alt, GPS.Alt or AHR2.Alt",
     "elevator_rad": "AETR.Elev or RCOU.Cn",
-    "thrust_N": "no ArduPilot message: give thrust_N (--thrust-N)",
+    "thrust_N": "--thrust-N: no ArduPilot message carries thrust",
     "throttle": "AETR.Thr",
     "nz_g": "IMU.AccZ",
     "a_x_mps2": "IMU.AccX",
@@ -601,7 +601,9 @@ def read_dataflash(
     if thrust_N is not None:
         _check_thrust(thrust_N)
     notes = list(found.notes)
-    notes += [f"{name} not in the log (it comes from {c})" for name, c in found.missing.items()]
+    notes += [
+        f"{name} not in the log (it would come from {c})" for name, c in found.missing.items()
+    ]
     data = resample_series(
         found.series,
         found.units,
@@ -640,7 +642,7 @@ def _check_required(source: str, found: _Channels, require: Sequence[str]) -> No
         if name in found.series or name in found.origins:
             continue
         carrier = found.missing.get(name, DATAFLASH_CARRIERS.get(name, "no ArduPilot message"))
-        raise InputError(f"{source}: no {name} in the log (it comes from {carrier})")
+        raise InputError(f"{source}: no {name} in the log (it would come from {carrier})")
 
 
 def log_summary(

@@ -62,7 +62,7 @@ ULOG_CARRIERS: Mapping[str, str] = {
     "pitch_rate_radps": "vehicle_angular_velocity.xyz[1] or sensor_combined.gyro_rad[1]",
     "altitude_m": "vehicle_global_position.alt, vehicle_gps_position.alt or sensor_gps",
     "elevator_rad": "actuator_outputs.output[n] named by [calibration.elevator] channel",
-    "thrust_N": "no PX4 topic: give thrust_N (--thrust-N)",
+    "thrust_N": "--thrust-N: no PX4 topic carries thrust",
     "throttle": "actuator_controls_0.control[3] or vehicle_thrust_setpoint.xyz[0]",
     "nz_g": "sensor_combined.accelerometer_m_s2[2]",
     "a_x_mps2": "sensor_combined.accelerometer_m_s2[0]",
@@ -318,12 +318,12 @@ def read_ulog(
     for name in require:
         if name not in series and not (name == "thrust_N" and thrust_N is not None):
             carrier = missing.get(name, ULOG_CARRIERS.get(name, "no PX4 topic"))
-            raise InputError(f"{log.source}: no {name} in the log (it comes from {carrier})")
+            raise InputError(f"{log.source}: no {name} in the log (it would come from {carrier})")
     if not series:
         raise InputError(f"{log.source}: the log has none of the topics gffsim reads")
     if thrust_N is not None:
         _check_thrust(thrust_N)
-    notes += [f"{name} not in the log (it comes from {c})" for name, c in missing.items()]
+    notes += [f"{name} not in the log (it would come from {c})" for name, c in missing.items()]
     data = resample_series(
         series,
         units,
