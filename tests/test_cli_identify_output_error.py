@@ -1,0 +1,151 @@
+"""``gffsim identify output-error``: the JSON contract, the model file, errors and exit codes.
+
+Independent sources: the truth of a synthetic flight (the estimates within 4 standard errors of
+it), a bias added by hand to a *_meas column (recovered), and the sample count of a window.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import gffsim
+from gffsim.cli import main
+from gffsim.flightdata.csvfile import write_csv
+from gffsim.identification.synthetic import synthetic_flight
+from gffsim.inputs import three_two_one_one
+from gffsim.parameters import ParameterSet
+
+SEVEN = "CD0,CL0,CL_alpha_per_rad,Cm0,Cm_alpha_per_rad,Cm_q_per_rad,Cm_delta_e_per_rad"
+
+
+@pytest.fixture(scope="module")
+def truth():
+    base = gffsim.load_aircraft("gff14")
+    return base.replace(cm_q_per_rad=-2.0, cm_alpha_per_rad=-0.016, cd0=0.03)
+
+
+@pytest.fixture(scope="module")
+def flight(truth):
+    t = np.arange(501) / 50.0
+    return synthetic_flight(truth, three_two_one_one(math.radians(0.5), 1.0, 0.3)(t), 50.0)
+
+
+@pytest.fixture(scope="module")
+def csv_path(flight, tmp_path_factory):
+    return write_csv(flight, tmp_path_factory.mktemp("oe") / "flight.csv")
+
+
+def run(capsys, *args):
+    code = main(["identify", "output-error", *map(str, args)])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_gives_each_estimate_with_its_errors_near_the_truth(capsys, csv_path, truth):
+    code, out, err = run(
+        capsys, csv_path, "--estimate", SEVEN, "--estimate-initial-state", "--json"
+    )
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["converged"] is True
+    names = SEVEN.split(",")
+    assert set(names) <= set(summary["parameters"])
+    truth_values = ParameterSet(names).vector(truth)
+    for name, true_value in zip(names, truth_values, strict=True):
+        p = summary["parameters"][name]
+        assert set(p) >= {"value", "std_error", "std_error_white", "prior"}
+        assert abs(p["value"] - true_value) < 4 * p["std_error_white"], name
+    assert summary["held_fixed"] == ["oswald_efficiency"]
+    assert summary["data"]["samples"] == 501
+
+
+def test_update_aircraft_writes_a_model_file_that_flies(capsys, csv_path, tmp_path):
+    new = tmp_path / "gff14_flight.toml"
+    args = [csv_path, "--estimate", "Cm0,Cm_q_per_rad", "--estimate-initial-state"]
+    code, out, err = run(capsys, *args, "--update-aircraft", "gff14", "--to", new, "--json")
+    assert code == 0, err
+    value = json.loads(out)["parameters"]["Cm_q_per_rad"]["value"]
+    loaded = gffsim.load_aircraft(new)
+    assert loaded.aero.cm_q_per_rad == pytest.approx(value, rel=1e-12)
+    assert "flight.csv, SHA-256" in loaded.sources["aerodynamics.Cm_q_per_rad"]
+    assert gffsim.trim(loaded, 40.0, 100.0).alpha_rad > 0
+    # never over an existing file, checked before the work
+    before = new.read_bytes()
+    code, _, err = run(capsys, *args, "--update-aircraft", "gff14", "--to", new)
+    assert code == 2 and "exists already" in err and err.count("\n") == 1
+    assert new.read_bytes() == before
+
+
+def test_a_window_and_the_new_file_both_by_to(capsys, csv_path, tmp_path):
+    new = tmp_path / "windowed.toml"
+    code, out, err = run(
+        capsys, csv_path, "--estimate", "Cm0", "--from", "0.5", "--to", "6", "--to", new,
+        "--update-aircraft", "gff14", "--json",
+    )  # fmt: skip
+    assert code == 0, err
+    data = json.loads(out)["data"]
+    assert (data["start_s"], data["end_s"], data["samples"]) == (0.5, 6.0, 276)  # 50 Hz
+    assert "window 0.500 to 6.000 s" in gffsim.load_aircraft(new).sources["aerodynamics.Cm0"]
+
+
+def test_measured_columns_are_used_and_a_bias_recovered(capsys, flight, tmp_path):
+    """An alpha vane reading 1 deg high in alpha_meas_rad: --bias alpha_rad finds the degree."""
+    offset = math.radians(1.0)
+    measured = flight.with_channels(
+        {"alpha_meas_rad": flight["alpha_rad"] + offset}, {"alpha_meas_rad": "rad"}
+    )
+    path = write_csv(measured, tmp_path / "biased.csv")
+    args = [path, "--estimate", "Cm0,Cm_q_per_rad", "--estimate-initial-state", "--json"]
+    code, out, err = run(capsys, *args, "--bias", "alpha_rad")
+    assert code == 0, err
+    bias = json.loads(out)["parameters"]["bias_alpha_rad"]
+    assert abs(bias["value"] - offset) < 4 * bias["std_error_white"]
+
+
+def test_a_plot_is_written(capsys, csv_path, tmp_path):
+    png = tmp_path / "fit.png"
+    code, _, err = run(capsys, csv_path, "--estimate", "Cm0", "--plot", png)
+    assert code == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bad_input_is_one_line_and_exit_2(capsys, csv_path, flight, tmp_path):
+    code, _, err = run(capsys, csv_path, "--estimate", "Cm0,Cmq")
+    assert code == 2 and err.count("\n") == 1
+    assert "unknown parameter 'Cmq'" in err and "Cm_q_per_rad" in err and "thrust_N" in err
+    code, _, err = run(capsys, csv_path, "--estimate", "Cm0", "--to", "x.txt")
+    assert code == 2 and "--to x.txt" in err
+    code, _, err = run(capsys, csv_path, "--estimate", "Cm0", "--to", tmp_path / "n.toml")
+    assert code == 2 and "--update-aircraft and --to NEW.toml go together" in err
+    no_thrust = type(flight)(
+        flight.time_s,
+        {n: flight[n] for n in flight.names if n != "thrust_N"},
+        {n: flight.units[n] for n in flight.names if n != "thrust_N"},
+    )
+    path = write_csv(no_thrust, tmp_path / "no_thrust.csv")
+    code, _, err = run(capsys, path, "--estimate", "Cm0")
+    assert code == 2 and "thrust_N" in err and "--thrust-N" in err and err.count("\n") == 1
+    held = flight["thrust_N"][0]
+    code, out, err = run(capsys, path, "--estimate", "Cm0", "--thrust-N", held, "--json")
+    assert code == 0, err
+    # the synthetic flight's thrust is constant: holding it gives the same fit as the channel
+    code, with_channel, _ = run(capsys, csv_path, "--estimate", "Cm0", "--json")
+    assert code == 0
+    value = json.loads(out)["parameters"]["Cm0"]["value"]
+    assert value == pytest.approx(json.loads(with_channel)["parameters"]["Cm0"]["value"], abs=1e-9)
+
+
+def test_no_convergence_is_exit_1_with_the_reason_and_no_file(capsys, csv_path, tmp_path):
+    new = tmp_path / "never.toml"
+    code, out, err = run(
+        capsys, csv_path, "--estimate", SEVEN, "--max-iterations", "1",
+        "--update-aircraft", "gff14", "--to", new, "--json",
+    )  # fmt: skip
+    assert code == 1
+    assert "did not converge" in err and err.count("\n") == 1
+    assert json.loads(out)["converged"] is False
+    assert not new.exists()
