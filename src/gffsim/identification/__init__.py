@@ -6,6 +6,8 @@ Identification* (AIAA 2006). The names below are loaded on first use (PEP 562).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from gffsim._lazy import install
 
 # public name -> the module that owns it
@@ -56,5 +58,16 @@ __all__: list[str] = [
     "updated_aircraft",
     "write_updated_aircraft",
 ]
+
+if TYPE_CHECKING:
+    from gffsim.identification.output_error import (
+        Estimate,
+        ModelDivergedError,
+        OutputErrorModel,
+        OutputErrorResult,
+        colored_output_covariance,
+        fit_output_error,
+    )
+    from gffsim.identification.state_space import StateSpaceModel
 
 install(__name__, _SOURCES)
