@@ -13,7 +13,7 @@
   published ones, the white Cramér-Rao errors and the fit errors within a few per cent of the
   note's reproduction of SIDPAC (which matched SIDPAC's own saved run to 1e-9). Started, as
   SIDPAC's totter_demo, from the xsmep-smoothed first sample, it gives the note's numbers to
-  0.01 standard error.
+  0.01 standard error, and its prediction of maneuver 017 has the transcription's rms errors.
 """
 
 from __future__ import annotations
@@ -325,3 +325,21 @@ def test_twin_otter_output_error_reproduces_sidpac(validation_file, start):
         assert np.all(np.abs(result.theta - NOTE_ESTIMATES) < 0.01 * scale)
         np.testing.assert_allclose(result.std_error, NOTE_COLORED, rtol=0.005)
         np.testing.assert_allclose(result.std_error_white, NOTE_WHITE, rtol=0.005)
+
+
+def test_twin_otter_model_predicts_maneuver_017(validation_file):
+    """totter_demo's prediction check: the 018 estimates on maneuver 017, biases removed."""
+    model, measured = totter_short_period(validation_file("twin-otter/totter_lon_020213f1_018.mat"))
+    model.x0 = [smoothed_first_sample(measured[:, :2], 2.0, 0.02)]
+    result = fit_output_error(model, measured, model.theta0)
+    other, measured_017 = totter_short_period(
+        validation_file("twin-otter/totter_lon_020213f1_017.mat")
+    )
+    other.x0 = model.x0  # the demo reuses 018's initial state (017's references are its own)
+    theta = result.theta.copy()
+    theta[-1] = 0.0
+    error = measured_017 - other.outputs(theta)
+    error -= error.mean(axis=0)  # the demo removes each output's mean error (its biases)
+    rms = np.sqrt((error**2).mean(axis=0))
+    # SIDPAC's prediction as transcribed in numpy: 6.6e-4 rad, 1.05e-3 rad/s, 3.2e-3 g
+    np.testing.assert_allclose(rms, [6.6e-4, 1.05e-3, 3.2e-3], rtol=0.03)
