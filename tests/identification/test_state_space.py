@@ -18,6 +18,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -300,13 +302,17 @@ NOTE_ESTIMATES = np.array(
 NOTE_COLORED = np.array([0.08011, 0.04440, 7.72e-4, 0.01767, 0.9091, 0.02680, 1.80e-4, 9.43e-4])
 
 
-@pytest.mark.parametrize("start", ["raw", "xsmep"])
-def test_twin_otter_output_error_reproduces_sidpac(validation_file, start):
-    path = validation_file("twin-otter/totter_lon_020213f1_018.mat")
+@functools.cache
+def totter_fit(path, start):
     model, measured = totter_short_period(path)
     if start == "xsmep":  # totter_demo starts from xsmep's first α and q at 2 Hz
         model.x0 = [smoothed_first_sample(measured[:, :2], 2.0, 0.02)]
-    result = fit_output_error(model, measured, model.theta0)
+    return model, fit_output_error(model, measured, model.theta0)
+
+
+@pytest.mark.parametrize("start", ["raw", "xsmep"])
+def test_twin_otter_output_error_reproduces_sidpac(validation_file, start):
+    _, result = totter_fit(validation_file("twin-otter/totter_lon_020213f1_018.mat"), start)
     assert result.converged, result.reason
     assert result.names == (*NAMES, "bias_a_z_g")
     sigmas = (result.theta[:7] - PUBLISHED) / PUBLISHED_STD
@@ -329,9 +335,7 @@ def test_twin_otter_output_error_reproduces_sidpac(validation_file, start):
 
 def test_twin_otter_model_predicts_maneuver_017(validation_file):
     """totter_demo's prediction check: the 018 estimates on maneuver 017, biases removed."""
-    model, measured = totter_short_period(validation_file("twin-otter/totter_lon_020213f1_018.mat"))
-    model.x0 = [smoothed_first_sample(measured[:, :2], 2.0, 0.02)]
-    result = fit_output_error(model, measured, model.theta0)
+    model, result = totter_fit(validation_file("twin-otter/totter_lon_020213f1_018.mat"), "xsmep")
     other, measured_017 = totter_short_period(
         validation_file("twin-otter/totter_lon_020213f1_017.mat")
     )
