@@ -121,7 +121,7 @@ def test_missing_inputs_are_named(flight) -> None:
     assert "CZ not derived: no a_z_mps2 in the data" in derived.notes
     with pytest.raises(InputError, match=r"log\.bin: cannot derive CZ: the data has no a_z_mps2 "):
         with_derived(no_accel, aircraft, require=["CZ"])
-    with pytest.raises(InputError, match="IMU.AccZ"):
+    with pytest.raises(InputError, match=r"IMU\.AccZ"):
         with_derived(no_accel, aircraft, require=["CZ"])
     no_thrust = FlightData(
         data.time_s,
@@ -129,7 +129,7 @@ def test_missing_inputs_are_named(flight) -> None:
         data.units,
         source="log.bin",
     )
-    with pytest.raises(InputError, match="cannot derive CX: the data has no thrust_N.*--thrust-N"):
+    with pytest.raises(InputError, match=r"cannot derive CX: the data has no thrust_N.*--thrust-N"):
         with_derived(no_thrust, aircraft, require=["CX"])
     # the thrust line is offset, so Cm needs the thrust too
     with pytest.raises(InputError, match="cannot derive Cm: the data has no thrust_N"):
@@ -232,7 +232,8 @@ def test_twin_otter_bias_corrected_data_moves_cz_as_the_note_says(totter) -> Non
 
 def test_twin_otter_through_flight_data(totter) -> None:
     """The whole path in SI: CZ equals column 63, and C_m from the five-point derivative of
-    q follows column 65 (whose q-dot, column 43, SIDPAC differentiated otherwise: 7 % rms, correlation 0.997)."""
+    q follows column 65, whose q-dot (column 43) SIDPAC differentiated otherwise: they differ
+    by 7 % rms, correlation 0.997."""
     mat, area_ft2, chord_ft = totter
     f = mat["fdatao"]
     t = np.arange(f.shape[0]) * mat["dt"].item()

@@ -15,7 +15,9 @@ _SOURCES: dict[str, str] = {
     "CHANNEL_UNITS": "gffsim.flightdata.data",
     "FlightData": "gffsim.flightdata.data",
     "Gap": "gffsim.flightdata.data",
+    "Maneuver": "gffsim.flightdata.maneuvers",
     "find_gaps": "gffsim.flightdata.resample",
+    "find_maneuvers": "gffsim.flightdata.maneuvers",
     "nondimensional_pitch_rate": "gffsim.flightdata.derived",
     "parse_column_map": "gffsim.flightdata.csvfile",
     "read_csv": "gffsim.flightdata.csvfile",
@@ -39,7 +41,9 @@ __all__ = [
     "FlightData",
     "Gap",
     "LogSummary",
+    "Maneuver",
     "find_gaps",
+    "find_maneuvers",
     "log_summary",
     "nondimensional_pitch_rate",
     "parse_column_map",
@@ -70,6 +74,7 @@ if TYPE_CHECKING:
     from gffsim.flightdata.dataflash import write_dataflash
     from gffsim.flightdata.derived import nondimensional_pitch_rate, with_derived
     from gffsim.flightdata.logsummary import LogSummary
+    from gffsim.flightdata.maneuvers import Maneuver, find_maneuvers
     from gffsim.flightdata.px4 import read_ulog, ulog_summary
     from gffsim.flightdata.read import read_flight_data
     from gffsim.flightdata.resample import find_gaps, resample_series
