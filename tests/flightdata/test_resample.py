@@ -246,3 +246,29 @@ def test_metadata_is_passed_through() -> None:
     assert data.aircraft == "gff14"
     assert data.notes == ("altitude is relative to the ground at boot",)
     assert data.origins["alpha_rad"] == "AOA"
+
+
+def test_real_ardupilot_att_timing(validation_file) -> None:
+    """ATT of the shared ArduPlane log, read with pymavlink itself: 25 Hz median, dropouts of
+    0.48, 0.60 and 1.47 s (and steps up to 0.13 s, within five intervals)."""
+    mavutil = pytest.importorskip("pymavlink.mavutil")
+    log = mavutil.mavlink_connection(str(validation_file("ardupilot/center_0003.bin")))
+    times, pitch = [], []
+    while (message := log.recv_match(type="ATT")) is not None:
+        times.append(message.TimeUS * 1e-6)
+        pitch.append(np.radians(message.Pitch))
+    t, theta = np.array(times), np.array(pitch)
+    steps = np.diff(t)
+    holes = np.flatnonzero(steps > 5 * np.median(steps))
+    assert np.sort(steps[holes]).round(2).tolist() == [0.48, 0.6, 1.47]
+    data = resample_series({"theta_rad": (t, theta)}, {"theta_rad": "rad"}, source="center_0003")
+    assert data.dt_s == pytest.approx(0.04)  # 24.8 Hz median -> 25 Hz
+    assert data.gaps == tuple(Gap("theta_rad", float(t[i]), float(t[i + 1])) for i in holes)
+    grid, values = data.time_s, data["theta_rad"]
+    inside = np.zeros(grid.size, dtype=bool)
+    for i in holes:
+        inside |= (grid > t[i]) & (grid < t[i + 1])
+    assert np.all(np.isnan(values[inside])) and np.all(np.isfinite(values[~inside]))
+    j = np.clip(np.searchsorted(t, grid[~inside], side="right") - 1, 0, t.size - 2)
+    chord = theta[j] + (grid[~inside] - t[j]) / (t[j + 1] - t[j]) * (theta[j + 1] - theta[j])
+    np.testing.assert_allclose(values[~inside], chord, rtol=0, atol=1e-12)
