@@ -90,9 +90,10 @@ def test_outputs_at_the_truth_are_the_simulate_run(clean, truth_theta, truth, ba
     assert model.segments == ((0, clean.n_samples),)
 
 
-def test_sensitivities_against_differences_of_simulate(clean, truth_theta, base):
+@pytest.mark.parametrize("scheme", ["forward", "central"])
+def test_sensitivities_against_differences_of_simulate(clean, truth_theta, base, scheme):
     """dy/dtheta against central differences of separate gffsim.simulate runs (h = 1e-5)."""
-    model = AircraftModel(base, clean, NAMES)
+    model = AircraftModel(base, clean, NAMES, scheme=scheme)
     theta = truth_theta
     _y, s = model.sensitivities(theta)
     assert s.shape == (clean.n_samples, 4, 7)
@@ -120,7 +121,7 @@ def test_sensitivities_against_differences_of_simulate(clean, truth_theta, base)
         reference = (runs[0] - runs[1]) / (2 * h)
         scale = np.abs(reference).max(axis=0)
         error = np.abs(s[:, :, j] - reference).max(axis=0)
-        assert np.all(error <= 1e-5 * scale + 1e-12), (name, error / scale)
+        assert np.all(error <= 2e-5 * scale + 1e-12), (name, error / scale)
 
 
 def test_initial_state_and_bias_columns_by_hand(clean, truth_theta, base):

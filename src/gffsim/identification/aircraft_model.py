@@ -19,9 +19,12 @@ compiled batch engine of :mod:`gffsim.batch`) behind the output-error model prot
   (``initial_<state>`` parameters, one set per manoeuvre); constant output biases
   (``bias_<output>``) are optional;
 - the sensitivities dy/dtheta come from ONE :func:`gffsim.batch.simulate_batch` per
-  manoeuvre of the 2p + 1 (central differences, the default) or p + 1 (forward) perturbed
+  manoeuvre of the p + 1 (forward differences, the default) or 2p + 1 (central) perturbed
   models, which share one fixed RK4 grid, so the differences carry no step-size noise
-  (as :mod:`gffsim.sensitivity`). A bias enters linearly: dy/db = 1, no run needed.
+  (as :mod:`gffsim.sensitivity`). At the default step (1e-6 relative) a forward difference is
+  within about 1e-6 of the derivative, far below what the Gauss-Newton step or the
+  Cramer-Rao bounds feel, at half the runs of a central one. A bias enters linearly:
+  dy/db = 1, no run needed.
 
 A run that stops early (alpha beyond the model's range, the ground, too slow) raises
 :class:`~gffsim.identification.output_error.ModelDivergedError`, on which the optimiser shortens
@@ -89,7 +92,8 @@ DEFAULT_OUTPUTS = ("airspeed_mps", "alpha_rad", "theta_rad", "pitch_rate_radps")
 INITIAL_STATES = ("airspeed_mps", "alpha_rad", "theta_rad", "pitch_rate_radps")
 _STATE_INDEX = {name: k for k, name in enumerate(INITIAL_STATES)}
 MAX_MODEL_STEP_S = 0.01  # longest RK4 step [s]: 1e-9 rad in alpha on the GFF (docs/engine.md)
-DEFAULT_RELATIVE_STEP = 1e-6  # finite-difference step h_j = 1e-6 max(|theta_j|, 1)
+DEFAULT_RELATIVE_STEP = 1e-6  # finite-difference step h_j = 1e-6 max(|theta_j|, 0.01)
+STEP_FLOOR = 0.01  # below it the step is absolute: a Cm_alpha of -0.012 gets 1.2e-8, not 1e-6
 SCHEMES = ("central", "forward")
 START_WINDOW_S = 0.2  # the first state: a straight line through the first 0.2 s of each channel
 
@@ -181,9 +185,14 @@ class AircraftModel:
     altitude_m
         Start altitude [m] for data without ``altitude_m``.
     scheme
-        Finite differences: ``"central"`` (2p + 1 runs) or ``"forward"`` (p + 1).
+        Finite differences: ``"forward"`` (p + 1 runs, the default) or ``"central"``
+        (2p + 1).
+    initial_state
+        The start airspeed [m/s], alpha [rad], theta [rad] and pitch rate [rad/s] of each
+        manoeuvre, shape ``(4,)`` or ``(K, 4)``, in place of the data's first samples (for
+        example a trim known from elsewhere); the start values when they are estimated.
     relative_step
-        Step h_j = relative_step * max(|theta_j|, 1) [-], 1e-10 to 1e-2.
+        Step h_j = relative_step * max(|theta_j|, 0.01) [-], 1e-10 to 1e-2.
     step_s
         Longest RK4 step [s]; default the data's interval divided until it is at most 10 ms.
     backend
@@ -214,7 +223,8 @@ class AircraftModel:
         output_biases: Sequence[str] = (),
         thrust_N: float | None = None,
         altitude_m: float | None = None,
-        scheme: str = "central",
+        scheme: str = "forward",
+        initial_state: ArrayLike | None = None,
         relative_step: float = DEFAULT_RELATIVE_STEP,
         step_s: float | None = None,
         backend: str = "auto",
@@ -298,6 +308,17 @@ class AircraftModel:
             for k, d in enumerate(manoeuvres)
         ]
         self.data = tuple(manoeuvres)
+        if initial_state is not None:
+            given = np.array(initial_state, dtype=float)
+            if given.shape == (4,):
+                given = given[None, :]
+            if given.shape != (len(manoeuvres), 4) or not np.all(np.isfinite(given)):
+                raise InputError(
+                    f"initial_state must be 4 finite numbers (airspeed, alpha, theta, pitch "
+                    f"rate) for each of the {len(manoeuvres)} manoeuvres"
+                )
+            for m, row in zip(self._manoeuvres, given, strict=True):
+                m.start[:4] = row
 
         # theta: aerodynamics, thrust, initial states per manoeuvre, biases
         pnames: list[str] = list(self._set.names) if self._set is not None else []
@@ -507,7 +528,7 @@ class AircraftModel:
 
     # -- the runs ---------------------------------------------------------------------------
     def _steps(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
-        return self.relative_step * np.maximum(np.abs(theta), 1.0)
+        return self.relative_step * np.maximum(np.abs(theta), STEP_FLOOR)
 
     def _fly(self, k: int, thetas: NDArray[np.float64]) -> NDArray[np.float64]:
         """Outputs of manoeuvre k for each row of thetas, shape (R, n, n_o), biases excluded."""
@@ -629,7 +650,7 @@ class AircraftModel:
         tuple
             y of shape ``(N, n_o)`` and dy/dtheta of shape ``(N, n_o, p)`` [output unit per
             theta unit]; central differences (y(theta + h e_j) - y(theta - h e_j)) / 2h or
-            forward ones, h_j = relative_step * max(|theta_j|, 1). A bias column is 1 on its
+            forward ones, h_j = relative_step * max(|theta_j|, 0.01). A bias column is 1 on its
             output, 0 elsewhere.
 
         Raises
@@ -655,12 +676,12 @@ class AircraftModel:
                     rows.append(moved)
             y = self._fly(k, np.array(rows))
             s = np.zeros((m.time_s.size, len(self.outputs_channels), p))
-            count = len(moving)
-            for i, j in enumerate(moving):
-                if self.scheme == "central":
-                    s[:, :, j] = (y[1 + i] - y[1 + count + i]) / (2.0 * h[j])
-                else:
-                    s[:, :, j] = (y[1 + i] - y[0]) / h[j]
+            count, step = len(moving), h[moving][:, None, None]
+            if self.scheme == "central":
+                columns = (y[1 : 1 + count] - y[1 + count :]) / (2.0 * step)
+            else:
+                columns = (y[1 : 1 + count] - y[0]) / step
+            s[:, :, moving] = np.moveaxis(columns, 0, -1)
             for name, index in self._bias_index.items():
                 s[:, self.outputs_channels.index(name), index] = 1.0
             blocks_y.append(y[0])
@@ -713,7 +734,8 @@ def identify_aircraft(
     max_iterations: int = 50,
     tolerance: float = 1e-5,
     colored: bool = True,
-    scheme: str = "central",
+    scheme: str = "forward",
+    initial_state: ArrayLike | None = None,
     backend: str = "auto",
 ) -> AircraftIdentification:
     """Estimate an aircraft's coefficients from flight data by output-error maximum likelihood.
@@ -750,7 +772,10 @@ def identify_aircraft(
     colored
         Correct the standard errors for colored residuals (SIDPAC m_colores).
     scheme
-        ``"central"`` or ``"forward"`` finite differences for the sensitivities.
+        ``"forward"`` or ``"central"`` finite differences for the sensitivities.
+    initial_state
+        Start airspeed, alpha, theta and pitch rate of each manoeuvre [SI, rad], shape ``(4,)``
+        or ``(K, 4)``, in place of the data's first samples.
     backend
         ``"auto"``, ``"numba"`` or ``"numpy"``.
 
@@ -777,6 +802,7 @@ def identify_aircraft(
         thrust_N=thrust_N,
         altitude_m=altitude_m,
         scheme=scheme,
+        initial_state=initial_state,
         backend=backend,
     )
     lower = np.where(np.isfinite(model.lower), model.lower, -np.inf)
