@@ -162,6 +162,8 @@ def _scan(path: str | os.PathLike[str], *, every_message: bool = False) -> _Log:
     target = check_regular_input(path, what="DataFlash log", max_bytes=MAX_LOG_BYTES)
     reader_module = _import_dfreader()
     log = _Log(source=shown(target))
+    if target.stat().st_size == 0:
+        raise InputError(f"{log.source}: not an ArduPilot DataFlash log (the file is empty)")
     wanted = None if every_message else [*_FIELDS, "PARM"]
     try:
         with _quiet_stderr():  # pymavlink's indexer prints each bad byte it skips

@@ -321,6 +321,10 @@ def write_dataflash(
     from gffsim.fileio import atomic_path, check_regular_target
 
     target = check_regular_target(path, label="DataFlash log")
+    if not target.parent.is_dir():
+        raise InputError(
+            f"DataFlash log {shown(target)}: the folder {shown(target.parent)} does not exist"
+        )
     time_s, channels, result = _channels(source)
     plane = _aircraft_of(aircraft, result)
     servo = _servo_parameters(plane)

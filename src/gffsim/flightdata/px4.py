@@ -79,7 +79,8 @@ Series = tuple[NDArray[np.float64], NDArray[np.float64]]
 def theta_from_quaternion(q: NDArray[np.float64]) -> NDArray[np.float64]:
     """Pitch angle of attitude quaternions (w, x, y, z), body to earth, Hamilton [rad].
 
-    theta = asin(2 (w y - z x)), the 3-2-1 Euler pitch (clipped to +-pi/2 against rounding).
+    theta = asin(2 (w y - z x)) of the normalised quaternion, the 3-2-1 Euler pitch (clipped
+    to +-pi/2 against rounding).
 
     Parameters
     ----------
@@ -91,7 +92,8 @@ def theta_from_quaternion(q: NDArray[np.float64]) -> NDArray[np.float64]:
     ndarray
         theta [rad], shape ``(N,)``.
     """
-    w, x, y, z = (q[:, k] for k in range(4))
+    unit = q / np.linalg.norm(q, axis=1, keepdims=True)  # float32 in the log: |q| = 1 +- 1e-7
+    w, x, y, z = (unit[:, k] for k in range(4))
     return np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
 
 
