@@ -60,6 +60,11 @@ __all__: list[str] = [
 ]
 
 if TYPE_CHECKING:
+    from gffsim.identification.aircraft_model import (
+        AircraftIdentification,
+        AircraftModel,
+        identify_aircraft,
+    )
     from gffsim.identification.output_error import (
         Estimate,
         ModelDivergedError,
@@ -69,5 +74,7 @@ if TYPE_CHECKING:
         fit_output_error,
     )
     from gffsim.identification.state_space import StateSpaceModel
+    from gffsim.identification.synthetic import synthetic_flight
+    from gffsim.identification.update import updated_aircraft, write_updated_aircraft
 
 install(__name__, _SOURCES)
