@@ -61,11 +61,13 @@ def test_cm_recovers_the_model_files_derivatives(capsys, gff14, flights):
     assert set(p["qhat"]) == {"value", "std_error", "std_error_white"}
     aero = gff14.aero
     # gff14.toml: Cm = Cm0 + Cm_alpha alpha + Cm_delta_e delta_e + Cm_q qhat, exactly
-    assert p["qhat"]["value"] == pytest.approx(aero.cm_q_per_rad, rel=0.02)
-    assert p["elevator_rad"]["value"] == pytest.approx(aero.cm_delta_e_per_rad, rel=0.01)
-    assert p["bias"]["value"] == pytest.approx(aero.cm0, rel=0.01)
+    # (measured: within 0.6 %, 0.3 %, 0.1 % and 1.4 %; what is left is the bias of the
+    # 5-point derivative that gives the pitch acceleration, not noise)
+    assert p["qhat"]["value"] == pytest.approx(aero.cm_q_per_rad, rel=0.01)
+    assert p["elevator_rad"]["value"] == pytest.approx(aero.cm_delta_e_per_rad, rel=0.005)
+    assert p["bias"]["value"] == pytest.approx(aero.cm0, rel=0.005)
     # Cm_alpha is small (-0.0121) and the weakest identified
-    assert p["alpha_rad"]["value"] == pytest.approx(aero.cm_alpha_per_rad, rel=0.1)
+    assert p["alpha_rad"]["value"] == pytest.approx(aero.cm_alpha_per_rad, rel=0.03)
     assert result["r_squared"] > 0.999
     assert all(v["std_error"] > v["std_error_white"] for v in p.values())
 

@@ -9,7 +9,7 @@ are correlated in time, as they are whenever the model is not perfect): Klein & 
 - White-residual covariance: s^2 (X'X)^-1, s^2 = v'v / (N - p) (``lesq``).
 - Colored-residual covariance: (X'X)^-1 X' R X (X'X)^-1 with R(i, j) = r(|i - j|), the biased
   residual autocorrelation r(k) = (1/N) sum_m v(m) v(m + k) over every lag k = 0..N-1
-  (``r_colores``). Up to a few thousand samples R is formed as a Toeplitz matrix; above that
+  (``r_colores``). Up to 2000 samples R is formed as a Toeplitz matrix; above that
   X' R X is summed in the frequency domain (zero-padded FFTs, exact to rounding), so 10^6
   samples take a fraction of a second.
 - Complex data (frequency-domain regression) use Re(X^H X) and Re(X^H z); the colored
@@ -46,7 +46,7 @@ BIAS = "bias"
 """The name of the constant term among the parameters."""
 
 # Above this many samples X' R X is summed by FFT instead of forming the N x N Toeplitz R.
-_TOEPLITZ_MAX_SAMPLES = 4000
+_TOEPLITZ_MAX_SAMPLES = 2000
 
 
 def svd_inverse(
@@ -107,7 +107,7 @@ def colored_covariance(
         cut-off machine epsilon times N.
     method
         ``"toeplitz"`` (form the N x N matrix R), ``"fft"`` (sum X' R X in the frequency
-        domain, for large N) or ``"auto"`` (Toeplitz up to 4000 samples).
+        domain, for large N) or ``"auto"`` (Toeplitz up to 2000 samples).
 
     Returns
     -------
@@ -165,13 +165,14 @@ def _xrx_fft(rows: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.fl
 
     n = v.size
     length = fft.next_fast_len(2 * n - 1, real=True)
-    power = np.abs(fft.rfft(v, n=length)) ** 2 / n
+    # every core, as numpy's matrix products use them (one transform per row)
+    spectrum = fft.rfft(v, n=length, workers=-1).view(np.float64).reshape(-1, 2)
+    power = np.einsum("ij,ij->i", spectrum, spectrum) / n  # |V(f)|^2 / N
     weights = np.full(power.size, 2.0)
     weights[0] = 1.0
     if length % 2 == 0:
         weights[-1] = 1.0
-    # one row per regressor (contiguous transforms), scaled by sqrt(weight |V|^2 / N)
-    spectra = fft.rfft(rows, n=length, axis=1)
+    spectra = fft.rfft(rows, n=length, axis=1, workers=-1)
     # Re(A A^H) = Re A Re A' + Im A Im A': one real product over the interleaved parts
     parts = spectra.view(np.float64).reshape(rows.shape[0], -1, 2)
     parts *= np.sqrt(weights * power / length)[None, :, None]
