@@ -222,8 +222,12 @@ def read_csv(
     except StopIteration:
         raise InputError(f"{label}: is empty; expected a header row of column names") from None
     header = [name.strip() for name in header]
-    rows = [row for row in reader if any(cell.strip() for cell in row)]
-    columns = _parse_cells(header, rows, label)
+    columns = _quick_columns(text, len(header))
+    if columns is None:  # empty cells, quotes or a bad cell: the careful way names it
+        rows = [row for row in reader if any(cell.strip() for cell in row)]
+        columns = _parse_cells(header, rows, label)
+    else:
+        _check_header(header, label)
     return _flight_data(
         header,
         columns,
@@ -257,8 +261,13 @@ def write_csv(data: FlightData, path: str | os.PathLike[str]) -> Path:
     with atomic_text_writer(path) as stream:
         stream.write(",".join([_TIME, *names]) + "\n")
         table = np.column_stack([data.time_s, *(data.channels[n] for n in names)])
-        for row in table:
-            stream.write(",".join("" if math.isnan(v) else f"{v:.17g}" for v in row) + "\n")
+        line = ",".join(["%.17g"] * table.shape[1])
+        gappy = set(np.flatnonzero(np.isnan(table).any(axis=1)).tolist())
+        for k, row in enumerate(table.tolist()):
+            if k in gappy:
+                stream.write(",".join("" if math.isnan(v) else f"{v:.17g}" for v in row) + "\n")
+            else:
+                stream.write(line % tuple(row) + "\n")
     return Path(path)
 
 
@@ -372,16 +381,35 @@ def _pyarrow_parquet() -> Any:
     return parquet
 
 
-def _parse_cells(
-    header: Sequence[str], rows: Sequence[Sequence[str]], label: str
-) -> list[NDArray[np.float64]]:
-    """The columns of a CSV as float arrays, empty cells NaN; one line per bad cell."""
-    width = len(header)
+def _quick_columns(text: str, width: int) -> list[NDArray[np.float64]] | None:
+    """The columns by numpy's CSV parser when every cell is a finite number, else None."""
+    if text.count("\n") < 3 or '"' in text:
+        return None
+    try:
+        table = np.loadtxt(
+            io.StringIO(text), delimiter=",", skiprows=1, ndmin=2, comments=None, dtype=np.float64
+        )
+    except ValueError:
+        return None
+    if table.shape[1] != width or table.shape[0] < MIN_SAMPLES or not np.all(np.isfinite(table)):
+        return None
+    return [table[:, c] for c in range(width)]
+
+
+def _check_header(header: Sequence[str], label: str) -> None:
     for index, name in enumerate(header):
         if not name:
             raise InputError(f"{label}: column {index + 1} of the header has no name")
         if name in header[:index]:
             raise InputError(f"{label}: column '{shown(name)}' appears twice in the header")
+
+
+def _parse_cells(
+    header: Sequence[str], rows: Sequence[Sequence[str]], label: str
+) -> list[NDArray[np.float64]]:
+    """The columns of a CSV as float arrays, empty cells NaN; one line per bad cell."""
+    width = len(header)
+    _check_header(header, label)
     try:  # the quick way, for a table of numbers in every cell
         quick = np.array(rows, dtype=np.float64).reshape(len(rows), width)
     except ValueError:
