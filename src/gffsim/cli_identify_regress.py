@@ -159,6 +159,11 @@ def _columns(
             f"{len(terms)} regressors and a bias; choose a longer window (--from/--to)"
         )
     references: dict[str, float] = {}
+    if reference and np.count_nonzero(good) < 10:
+        raise InputError(
+            f"{flight.source}: --first-sample-reference needs at least 10 samples in the "
+            "window (it smooths the first value from the next ones)"
+        )
     if reference:
         for name in channels:
             references[name] = float(
