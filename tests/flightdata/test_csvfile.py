@@ -262,3 +262,18 @@ def test_parquet_without_pyarrow_names_the_extra(tmp_path, monkeypatch) -> None:
     monkeypatch.setitem(sys.modules, "pyarrow.parquet", None)
     with pytest.raises(InputError, match=r'needs pyarrow: pip install "gffsim\[scale\]"'):
         read_parquet(tmp_path / "f.parquet")
+
+
+def test_bad_parquet_columns_are_one_line(tmp_path) -> None:
+    pa = pytest.importorskip("pyarrow")
+    pq = pytest.importorskip("pyarrow.parquet")
+    path = tmp_path / "text.parquet"
+    pq.write_table(pa.table({"time_s": [0.0, 1.0], "alpha_rad": ["a", "b"]}), path)
+    with pytest.raises(InputError, match=r"text\.parquet: column alpha_rad is string, not numbers"):
+        read_parquet(path)
+    pq.write_table(pa.table({"time_s": [0.0], "alpha_rad": [0.1]}), path)
+    with pytest.raises(InputError, match=r"has 1 data row\(s\); at least 2 are needed"):
+        read_parquet(path)
+    pq.write_table(pa.table({"time_s": [0.0, 1.0], "alpha_rad": [0.1, float("inf")]}), path)
+    with pytest.raises(InputError, match="row 2, column 'alpha_rad' is infinite"):
+        read_parquet(path)
