@@ -137,3 +137,35 @@ def test_without_the_logs_extra_the_command_says_what_to_install(
     monkeypatch.setitem(sys.modules, "pymavlink", None)
     code, _, err = run(capsys, "info", str(validation_file(BIN)))
     assert code == 2 and 'pip install "gffsim[logs]"' in err
+
+
+def simulate(capsys, *args):
+    code = main(["simulate", "--airspeed", "40", "--altitude", "100", *args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_simulate_log_writes_the_run_beside_the_csv(capsys, tmp_path, gff14):
+    from gffsim.flightdata.ardupilot import read_dataflash
+    from gffsim.flightdata.csvfile import read_csv
+
+    out_csv, out_bin = tmp_path / "flight.csv", tmp_path / "flight.bin"
+    code, out, err = simulate(
+        capsys, "--duration", "4", "--maneuver", "3211", "--sensors", "--seed", "3",
+        "--out", str(out_csv), "--log", str(out_bin),
+    )  # fmt: skip
+    assert code == 0 and err == "" and f"wrote {out_bin}" in out
+    from_csv, from_log = read_csv(out_csv), read_dataflash(out_bin, aircraft=gff14)
+    for name in ("airspeed_mps", "alpha_rad", "theta_rad", "pitch_rate_radps", "elevator_rad"):
+        np.testing.assert_allclose(from_log[name], from_csv[name], rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("log", "words"),
+    [("no/such/flight.bin", "does not exist"), ("flight.csv", "must end in .bin")],
+)
+def test_simulate_log_is_checked_before_the_work(capsys, tmp_path, monkeypatch, log, words):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = simulate(capsys, "--duration", "2", "--out", "run.csv", "--log", log)
+    assert code == 2 and out == "" and words in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "run.csv").exists()

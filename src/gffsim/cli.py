@@ -620,6 +620,15 @@ def vehicle_options(turbulence_help: str) -> list[Callable[[Any], Any]]:
 )
 @click.option("--plot", "plot_path", default=None, metavar="FILE.png", help="Also plot it here.")
 @click.option(
+    "--log",
+    "log_path",
+    default=None,
+    metavar="FILE.bin",
+    help="Also write the run as an ArduPilot DataFlash log (what an ArduPlane would record: "
+    "ATT, IMU, ARSP, BARO, RCOU, AETR, PARM), measured signals where --sensors adds them; the "
+    "aircraft needs a [calibration.elevator] table.",
+)
+@click.option(
     "--method",
     type=click.Choice(["rk4", "adaptive"]),
     default="rk4",
@@ -671,6 +680,7 @@ def simulate_command(
     interpolation: str | None,
     out_path: str,
     plot_path: str | None,
+    log_path: str | None,
     method: str,
     allow_early_stop: bool,
     engine: bool,
@@ -722,6 +732,9 @@ def simulate_command(
     plan = OutputPlan(inputs=[aircraft] if input_file is None else [aircraft, input_file])
     csv_out = plan.file("--out", out_path)
     png_out = plan.figure("--plot", plot_path)
+    if log_path is not None and not log_path.lower().endswith(".bin"):
+        raise InputError(f"--log {shown(log_path)}: a DataFlash log's name must end in .bin")
+    log_out = plan.file("--log", log_path)
     sampled = (
         None
         if input_file is None
@@ -738,6 +751,12 @@ def simulate_command(
             )
 
     trimmed = _trim_from(aircraft, airspeed_mps, altitude_m, gamma_deg)
+    if log_out is not None and trimmed.aircraft.elevator_calibration is None:
+        raise InputError(
+            f"--log: aircraft '{shown(trimmed.aircraft.name)}' has no [calibration.elevator] "
+            "table (pwm_us, deflection_deg): a DataFlash log records the elevator as a servo "
+            "pulse width"
+        )
     elevator: PiecewiseConstant | Sampled | None
     throttle: PiecewiseConstant | Sampled | None
     if sampled is not None:
@@ -782,6 +801,10 @@ def simulate_command(
             result.to_csv(staged(csv_out))
         if png_out is not None:
             result.plot(staged(png_out))  # titled with the run: aircraft, condition, inputs
+        if log_out is not None:
+            from gffsim.flightdata.dataflash import write_dataflash
+
+            write_dataflash(result, staged(log_out))
     if result.completed:
         ending = "completed"
     else:
