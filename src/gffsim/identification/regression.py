@@ -164,19 +164,20 @@ def _xrx_fft(rows: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.fl
     from scipy import fft
 
     n = v.size
+    p = rows.shape[0]
     length = fft.next_fast_len(2 * n - 1, real=True)
-    # every core, as numpy's matrix products use them (one transform per row)
-    spectrum = fft.rfft(v, n=length, workers=-1).view(np.float64).reshape(-1, 2)
-    power = np.einsum("ij,ij->i", spectrum, spectrum) / n  # |V(f)|^2 / N
+    # the residual and every regressor in one call, on every core (as numpy's products are)
+    spectra = fft.rfft(np.vstack([rows, v]), n=length, axis=1, workers=-1)
+    parts = spectra.view(np.float64).reshape(p + 1, -1, 2)
+    power = np.einsum("ij,ij->i", parts[p], parts[p]) / n  # |V(f)|^2 / N
     weights = np.full(power.size, 2.0)
     weights[0] = 1.0
     if length % 2 == 0:
         weights[-1] = 1.0
-    spectra = fft.rfft(rows, n=length, axis=1, workers=-1)
     # Re(A A^H) = Re A Re A' + Im A Im A': one real product over the interleaved parts
-    parts = spectra.view(np.float64).reshape(rows.shape[0], -1, 2)
-    parts *= np.sqrt(weights * power / length)[None, :, None]
-    flat = parts.reshape(rows.shape[0], -1)
+    scaled = parts[:p]
+    scaled *= np.sqrt(weights * power / length)[None, :, None]
+    flat = scaled.reshape(p, -1)
     return flat @ flat.T
 
 
