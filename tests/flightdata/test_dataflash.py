@@ -173,3 +173,9 @@ def test_flight_data_is_written_too(written, gff14, tmp_path):
     path = write_dataflash(data, tmp_path / "again.bin", aircraft=load_aircraft("gff14"))
     again = read_dataflash(path, aircraft=gff14)
     np.testing.assert_allclose(again["theta_rad"], data["theta_rad"], atol=1e-12)
+
+
+def test_a_given_thrust_replaces_the_logged_one(written, gff14):
+    _, log = written
+    held = read_dataflash(log, aircraft=gff14, thrust_N=12.5)
+    assert np.all(held["thrust_N"] == 12.5) and "given" in held.origins["thrust_N"]

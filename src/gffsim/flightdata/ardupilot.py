@@ -28,9 +28,9 @@ time in seconds, so the rows of the flight data match the log. Where each channe
   ``elevator_pwm_us``.
 - ``throttle``: AETR.Thr [%] / 100.
 - ``thrust_N``: no ArduPilot message carries thrust. It is a constant given by the caller
-  (``thrust_N=``), else left out (identification can estimate it). A log written by gffsim
-  (:mod:`gffsim.flightdata.dataflash`) carries the simulated thrust and distance in its own
-  message GFFS.
+  (``thrust_N=``, which replaces any thrust channel), else left out (identification can
+  estimate it). A log written by gffsim (:mod:`gffsim.flightdata.dataflash`) carries the
+  simulated thrust and distance in its own message GFFS.
 """
 
 from __future__ import annotations
@@ -490,7 +490,8 @@ def _channels(
     for channel, carrier in DATAFLASH_CARRIERS.items():
         if channel not in out.series and channel not in out.missing and channel != "thrust_N":
             out.missing[channel] = carrier
-    if thrust_N is not None and "thrust_N" not in out.series:
+    if thrust_N is not None:  # the given value replaces any thrust channel
+        out.series.pop("thrust_N", None)
         out.origins["thrust_N"] = f"held at {thrust_N:g} N (given)"
         out.units["thrust_N"] = "N"
     elif "thrust_N" not in out.series:
@@ -618,7 +619,7 @@ def read_dataflash(
         notes=notes,
         origins=found.origins,
     )
-    if thrust_N is not None and "thrust_N" not in data:
+    if thrust_N is not None:
         data = data.with_channels(
             {"thrust_N": np.full(data.n_samples, float(thrust_N))},
             origins={"thrust_N": found.origins["thrust_N"]},

@@ -25,6 +25,10 @@ time in seconds. Where each channel comes from (PX4's uORB message definitions):
 - ``throttle``: ``actuator_controls_0`` ``control[3]``, else ``vehicle_thrust_setpoint``
   ``xyz[0]``.
 - ``thrust_N``: no topic carries it; a constant given by the caller, else left out.
+
+A ULog cut off by a power loss cannot be told from a complete one: pyulog stops at the last
+whole message, and the data up to there are read. Bytes that are not part of any message
+(pyulog's ``file_corruption``) are refused.
 """
 
 from __future__ import annotations
