@@ -7,6 +7,7 @@
 - A nonlinear exponential decay: the optimum against the root of the cost's gradient (scipy
   brentq) and its Cramér-Rao bound against scipy.optimize.least_squares' Jacobian; a model that
   diverges on the full step; no convergence; no step that lowers the cost.
+- Coverage: ±2 Cramér-Rao σ hold the truth in 95 % of 200 noisy records (the normal law).
 - Warnings: two nearly collinear parameters (the correlation against (XᵀX)⁻¹), a parameter the
   outputs do not depend on, a parameter held on its bound (against the constrained lstsq).
 """
@@ -211,6 +212,33 @@ def test_nonlinear_optimum_matches_the_root_of_the_gradient():
     assert result.std_error_white[0] == pytest.approx(
         np.sqrt(r_hat / (jac.T @ jac)[0, 0]), rel=1e-6
     )
+
+
+def test_cramer_rao_bounds_cover_the_truth_as_a_normal_law_says():
+    """Over 200 noisy records, ±2 white Cramér-Rao σ hold the truth in about 95.4 % of them."""
+    t = np.linspace(0.0, 4.0, 100)
+
+    class Exponential:
+        parameter_names = ("amplitude", "rate_per_s")
+        output_names = ("y",)
+
+        def outputs(self, theta):
+            return (theta[0] * np.exp(-theta[1] * t))[:, None]
+
+        def sensitivities(self, theta):
+            e = np.exp(-theta[1] * t)
+            return self.outputs(theta), np.stack([e, -theta[0] * t * e], axis=-1)[:, None, :]
+
+    truth = np.array([1.0, 0.8])
+    rng = np.random.default_rng(5)
+    inside = np.zeros(2)
+    records = 200
+    for _ in range(records):
+        z = Exponential().outputs(truth) + 0.02 * rng.normal(size=(t.size, 1))
+        result = fit_output_error(Exponential(), z, [0.8, 1.0], colored=False)
+        inside += np.abs(result.theta - truth) < 2.0 * result.std_error_white
+    # binomial: 0.954 ± 0.015 for 200 records
+    assert np.all((0.91 < inside / records) & (inside / records < 0.99)), inside / records
 
 
 def test_a_step_into_divergence_is_shortened_not_fatal():
