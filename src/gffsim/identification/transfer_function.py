@@ -198,6 +198,11 @@ def fit_transfer_function(
     zz = np.asarray(z, dtype=float).reshape(-1)
     if uu.shape != zz.shape:
         raise InputError(f"input and output differ in length ({uu.size} and {zz.size} samples)")
+    for name, values in ((input_name, uu), (output_name, zz)):
+        if not np.all(np.isfinite(values)):
+            raise InputError(
+                f"{name} has a value that is not finite (a gap?); take a window without it"
+            )
     if uu.size < 8:
         raise InputError(f"a transfer-function fit needs 8 samples or more (got {uu.size})")
     low, high = (float(b) for b in band_hz)

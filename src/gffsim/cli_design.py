@@ -1,0 +1,321 @@
+"""``gffsim design-input``: an elevator input for identification, and its predicted errors.
+
+Designs a multisine (SIDPAC mkmsswp), 3-2-1-1 or doublet
+(:mod:`gffsim.identification.input_design`), flies it from trim to hold alpha and n_z within
+limits, predicts the standard errors an output-error fit of that flight would reach (Fisher
+information), and writes the input as the CSV ``gffsim simulate --maneuver file:CSV`` flies.
+Importing this module loads neither scipy, numba nor matplotlib.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import click
+
+from gffsim.cli import MAX_AIRSPEED_MPS, _aircraft_option, _altitude_type, _Deferred
+from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
+from gffsim.cli_identify_transfer_function import parse_band
+from gffsim.errors import InputError, shown
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
+
+__all__ = ["design_input"]
+
+DEFAULT_AIRSPEED_MPS = 40.0  # the GFF's flight-test condition of docs/flight-test.md
+DEFAULT_ALTITUDE_M = 100.0
+
+
+def _rows(kind: str, shape: Any, amplitude: float, duration_s: float, rate_hz: float) -> tuple:
+    """The CSV's time and elevator samples (held between rows, as simulate flies them)."""
+    import numpy as np
+
+    if kind == "multisine":
+        t = np.append(shape.time_s, shape.duration_s)
+        u = np.append(
+            shape.signals[:, 0] * amplitude / float(np.max(np.abs(shape.signals[:, 0]))), 0.0
+        )
+        return t, u
+    times = np.array((0.0, *shape.breakpoints_s))
+    values = np.array((0.0, *shape.levels)) * amplitude / max(abs(v) for v in shape.levels)
+    keep = times <= duration_s
+    return times[keep], values[keep]
+
+
+def _write_csv(path: Path, t: NDArray[np.float64], u: NDArray[np.float64]) -> None:
+    lines = ["time_s,elevator_rad", *(f"{a:.6f},{b:.9e}" for a, b in zip(t, u, strict=True))]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def _plot(path: Path, t: Any, u: Any, title: str) -> None:
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from gffsim.plotting import save_figure
+
+    figure = Figure(figsize=(7.0, 3.2), layout="constrained")
+    axes = figure.subplots()
+    axes.step(t, np.degrees(u), where="post")
+    axes.set_xlabel("time [s]")
+    axes.set_ylabel("elevator increment [deg]")
+    axes.grid(True, alpha=0.3)
+    axes.set_title(title, fontsize=9)
+    save_figure(figure, path)
+
+
+@click.command("design-input")
+@click.option(
+    "--type",
+    "kind",
+    type=click.Choice(["multisine", "3211", "doublet"]),
+    default="multisine",
+    show_default=True,
+    help="multisine: harmonics of 1/duration over --band, phases of least peak factor; 3211 and "
+    "doublet: pulse widths from the short period (the input's energy peak on its frequency).",
+)
+@click.option(
+    "--band",
+    default="0.1:2",
+    show_default=True,
+    metavar="LOW:HIGH",
+    help="Multisine band [Hz, 0.001 to 1000], clipped to 2/duration and the Nyquist frequency.",
+)
+@click.option(
+    "--duration",
+    "duration_s",
+    type=FiniteFloat(2.0, 600.0),
+    default=20.0,
+    show_default=True,
+    metavar="S",
+    help="Length of the record [s, 2 to 600]; the multisine is periodic on it.",
+)
+@click.option(
+    "--amplitude-deg",
+    type=FiniteFloat(0.01, 20.0),
+    default=2.0,
+    show_default=True,
+    metavar="DEG",
+    help="Largest elevator increment over trim [deg, 0.01 to 20], cut down if the flight "
+    "breaks the alpha, n_z or elevator limits.",
+)
+@click.option(
+    "--inputs",
+    "n_inputs",
+    type=click.IntRange(1, 6),
+    default=1,
+    show_default=True,
+    help="Multisine: the number of mutually orthogonal inputs to share the band (1 to 6); the "
+    "elevator takes every N-th harmonic, the others are reported for other surfaces.",
+)
+@click.option(
+    "--start",
+    "start_s",
+    type=FiniteFloat(0.0, 600.0),
+    default=1.0,
+    show_default=True,
+    metavar="S",
+    help="3211 and doublet: when the first pulse starts [s, 0 to 600].",
+)
+@click.option(
+    "--rate",
+    "rate_hz",
+    type=FiniteFloat(10.0, 1000.0),
+    default=100.0,
+    show_default=True,
+    metavar="HZ",
+    help="Multisine sample rate of the CSV [Hz, 10 to 1000].",
+)
+@click.option(
+    "--nz-min",
+    type=FiniteFloat(-5.0, 0.99),
+    default=0.0,
+    show_default=True,
+    metavar="G",
+    help="Lowest load factor n_z allowed in flight [g, -5 to 0.99].",
+)
+@click.option(
+    "--nz-max",
+    type=FiniteFloat(1.01, 10.0),
+    default=2.0,
+    show_default=True,
+    metavar="G",
+    help="Highest load factor n_z allowed in flight [g, 1.01 to 10].",
+)
+@click.option(
+    "--aircraft", cls=_Deferred, resolve=_aircraft_option, show_default=True, metavar="NAME|PATH"
+)
+@click.option(
+    "--airspeed",
+    "airspeed_mps",
+    type=FiniteFloat(0, MAX_AIRSPEED_MPS, min_open=True),
+    default=DEFAULT_AIRSPEED_MPS,
+    show_default=True,
+    metavar="MPS",
+    help=f"Trim airspeed [m/s], 0 to {MAX_AIRSPEED_MPS:g}.",
+)
+@click.option(
+    "--altitude",
+    "altitude_m",
+    cls=_Deferred,
+    resolve=_altitude_type,
+    default=DEFAULT_ALTITUDE_M,
+    show_default=True,
+    metavar="M",
+    help="Trim altitude [m], ISA 0 to 20,000.",
+)
+@click.option("--out", "out_path", required=True, metavar="FILE.csv", help="The input CSV.")
+@click.option("--plot", "plot_path", metavar="FILE.png", help="A plot of the input.")
+@click.option("--json", "as_json", is_flag=True, help="Print the design as JSON.")
+def design_input(
+    kind: str,
+    band: str,
+    duration_s: float,
+    amplitude_deg: float,
+    n_inputs: int,
+    start_s: float,
+    rate_hz: float,
+    nz_min: float,
+    nz_max: float,
+    aircraft: str,
+    airspeed_mps: float,
+    altitude_m: float,
+    out_path: str,
+    plot_path: str | None,
+    as_json: bool,
+) -> None:
+    """Design an elevator input and predict the standard errors of its flight.
+
+    Writes FILE.csv with the header time_s,elevator_rad (increments over trim), which
+    gffsim simulate --maneuver file:FILE.csv flies. The amplitude is flown from trim first and
+    cut until alpha stays in the aircraft's aerodynamic range, n_z within --nz-min/--nz-max
+    and the elevator within its travel. The predicted standard errors are the Cramer-Rao
+    bounds of the seven aerodynamic derivatives from the Fisher information of the flight,
+    with the sensor noise of the model file (gffsim's default sensors when it has none): a
+    lower bound to compare designs before flying. For example: gffsim design-input --type
+    multisine --band 0.1:2 --duration 20 --amplitude-deg 2 --out in.csv.
+    """
+    low, high = parse_band(band)
+    if kind != "multisine" and n_inputs != 1:
+        raise InputError(f"--inputs {n_inputs} is for --type multisine, not {kind}")
+    if kind != "multisine" and start_s >= duration_s:
+        raise InputError(
+            f"--start {start_s:g} s must be before the end, --duration {duration_s:g} s"
+        )
+    plan = OutputPlan(inputs=[aircraft])
+    out = plan.file("--out", out_path)
+    figure = plan.figure("--plot", plot_path)
+    assert out is not None  # required
+
+    from gffsim.cli import load_aircraft
+    from gffsim.identification import input_design as design
+    from gffsim.inputs import Sampled
+    from gffsim.trim import trim
+
+    model = load_aircraft(aircraft)
+    start = trim(model, airspeed_mps, altitude_m)
+    mode = design.short_period_mode(model, start)
+    amplitude = math.radians(amplitude_deg)
+    described: dict[str, Any] = {"type": kind}
+    if kind == "multisine":
+        dt_s = 1.0 / rate_hz
+        if abs(round(duration_s * rate_hz) - duration_s * rate_hz) > 1e-6:
+            raise InputError(
+                f"--duration {duration_s:g} s is not a whole number of samples at --rate "
+                f"{rate_hz:g} Hz"
+            )
+        shape: Any = design.orthogonal_multisines(n_inputs, duration_s, dt_s, (low, high))
+        described["inputs"] = [
+            {
+                "harmonics": [int(k) for k in shape.harmonics[j]],
+                "frequencies_hz": [float(f) for f in shape.frequencies_hz[j]],
+                "phases_rad": [float(p) for p in shape.phases_rad[j]],
+                "relative_peak_factor": float(shape.relative_peak_factors[j]),
+            }
+            for j in range(n_inputs)
+        ]
+        t0, u0 = _rows(kind, shape, 1.0, duration_s, rate_hz)
+        unit: Any = Sampled(t0, u0, "zoh")
+    else:
+        if not math.isfinite(mode.wn_radps) or mode.wn_radps <= 0:
+            raise InputError(
+                f"{shown(aircraft)} has no short-period frequency at this trim to size a {kind}"
+            )
+        shape = design.square_wave_input(kind, 1.0, mode.wn_radps, start_s=start_s)
+        width = shape.parts[0].width_s
+        described["width_s"] = float(width)
+        described["rule"] = (
+            f"the input's energy peak on the short period: width {design.PEAK_WIDTH_DOUBLET:.3f}/wn"
+            if kind == "doublet"
+            else f"the 3-2-1-1's mid-band energy peak on the short period: width "
+            f"{design.PEAK_WIDTH_3211:.3f}/wn"
+        )
+        end = start_s + width * (2 if kind == "doublet" else 7)
+        if end > duration_s:
+            raise InputError(
+                f"the {kind} ends at {end:.3g} s, after --duration {duration_s:g} s; lengthen it"
+            )
+        t0, u0 = _rows(kind, shape, 1.0, duration_s, rate_hz)
+        unit = Sampled(t0, u0, "zoh")
+    limited = design.fit_to_limits(
+        model, start, unit, amplitude, duration_s, nz_limits_g=(nz_min, nz_max)
+    )
+    t, u = t0, u0 * limited.amplitude_rad
+    elevator = Sampled(t, u, "zoh")
+    prediction = design.predicted_standard_errors(model, start, elevator, duration_s)
+
+    summary: dict[str, Any] = {
+        "design": described,
+        "aircraft": model.name,
+        "trim": {"airspeed_mps": airspeed_mps, "altitude_m": altitude_m},
+        "short_period": {"wn_radps": float(mode.wn_radps), "zeta": float(mode.zeta)},
+        "amplitude_deg": math.degrees(limited.amplitude_rad),
+        "requested_amplitude_deg": amplitude_deg,
+        "scale": limited.scale,
+        "limited_by": limited.limiting,
+        "alpha_range_deg": [math.degrees(a) for a in limited.alpha_range_rad],
+        "nz_range_g": list(limited.nz_range_g),
+        "predicted_standard_errors": prediction.summary(),
+        "outputs": list(prediction.outputs),
+        "noise_std": [float(v) for v in prediction.noise_std],
+        "out": shown(str(out)),
+    }
+    with plan.writing() as staged:
+        _write_csv(staged(out), t, u)
+        if figure is not None:
+            _plot(staged(figure), t, u, f"{kind} for {model.name} at {airspeed_mps:g} m/s")
+    if as_json:
+        click.echo(json_text(summary, what="design-input --json"))
+        return
+    click.echo(
+        f"{kind} for {model.name} at {airspeed_mps:g} m/s, {altitude_m:g} m; short period "
+        f"wn {mode.wn_radps:.3g} rad/s, zeta {mode.zeta:.3g}"
+    )
+    if kind == "multisine":
+        rpfs = ", ".join(f"{d['relative_peak_factor']:.3f}" for d in described["inputs"])
+        click.echo(
+            f"  {shape.harmonics[0].size} harmonics on the elevator; relative peak factors {rpfs}"
+        )
+    else:
+        click.echo(f"  pulse width {described['width_s']:.3g} s ({described['rule']})")
+    scale_text = (
+        "as asked"
+        if limited.limiting == "none"
+        else f"cut to {100 * limited.scale:.0f} % by the {limited.limiting} limit"
+    )
+    click.echo(
+        f"  amplitude {math.degrees(limited.amplitude_rad):.3g} deg ({scale_text}); alpha "
+        f"{math.degrees(limited.alpha_range_rad[0]):.3g} to "
+        f"{math.degrees(limited.alpha_range_rad[1]):.3g} deg, n_z {limited.nz_range_g[0]:.3g} "
+        f"to {limited.nz_range_g[1]:.3g} g"
+    )
+    click.echo(f"  predicted standard errors (outputs {', '.join(prediction.outputs)}):")
+    for name, entry in prediction.summary().items():
+        click.echo(
+            f"    {name:<20} {entry['value']:>11.5g} +- {entry['std_error']:.3g} "
+            f"({100 * entry['relative']:.2g} %)"
+        )
+    click.echo(f"wrote {shown(str(out))}" + (f" and {shown(str(figure))}" if figure else ""))
