@@ -9,8 +9,9 @@ time in seconds, so the rows of the flight data match the log. Where each channe
   rate: XKF1 and AHR2 log attitude, not rates.
 - ``a_x_mps2``, ``a_z_mps2``: IMU.AccX, IMU.AccZ [m/s^2], body axes, z down (about -9.8 in
   level flight); ``nz_g = -AccZ / g0``.
-- ``airspeed_mps``: ARSP.Airspeed [m/s] is the pitot's equivalent airspeed (ArduPilot's
-  AP_Airspeed ``get_airspeed()``: the true airspeed is that times EAS2TAS). It is made true
+- ``airspeed_mps``: ARSP.Airspeed [m/s] is ArduPilot's raw pitot airspeed,
+  ``sqrt(ARSPD_RATIO dp)`` (AP_Airspeed::Log_Airspeed logs ``get_raw_airspeed``): an
+  equivalent airspeed, sea-level density being in the ratio, unfiltered. It is made true
   with the density of BARO (``V = V_e sqrt(rho0 / rho)``), else with the standard-atmosphere
   density at the log's altitude; a note says which.
 - ``alpha_rad``: AOA.AOA [deg].
@@ -19,7 +20,8 @@ time in seconds, so the rows of the flight data match the log. Where each channe
 - ``pressure_Pa``, ``temperature_K``, ``density_kgpm3``: BARO.Press, BARO.Temp (the sensor's
   own temperature, often warmer than the outside air), rho = p / (R T).
 - ``elevator_rad``: AETR.Elev, ArduPlane's elevator demand as a servo output scaled to
-  +-4500 (SRV_Channels' angle range), turned into the elevator servo's pulse width with its
+  +-4500 (Plane::Log_Write_AETR logs ``SRV_Channels::get_output_scaled(k_elevator)``, an
+  angle-type output), turned into the elevator servo's pulse width with its
   SERVOn_MIN/TRIM/MAX/REVERSED as ArduPilot's SRV_Channel::pwm_from_angle does; else the pulse
   width RCOU.Cn [us] itself, of the servo that ``[calibration.elevator] channel`` names or
   SERVOn_FUNCTION finds (19 elevator; 77/78 elevons, un-reversed about their trims and
@@ -268,7 +270,7 @@ def pwm_from_scaled(
 
     ``pwm = trim + s (max - trim) / 4500`` for ``s > 0`` and ``trim + s (trim - min) / 4500``
     otherwise, with ``s`` negated when the servo is reversed (SRV_Channel::pwm_from_angle;
-    ArduPilot rounds down to a whole microsecond, gffsim keeps the fraction).
+    ArduPilot truncates the offset from trim to whole microseconds, gffsim keeps the fraction).
 
     Parameters
     ----------
