@@ -146,6 +146,52 @@ def test_parameters_initial_states_of_two_manoeuvres_and_a_bias_are_recovered():
     assert model.parameter_values(result.theta)["c_unused"] == 7.0
 
 
+def test_a_model_on_flight_data_fits_its_channels():
+    from gffsim.flightdata import FlightData
+
+    t = 100.0 + np.arange(0.0, 3.0, 0.02)  # a log's clock: seconds since boot
+    elevator = 0.05 * (t - t[0])
+    q = ramp_solution(t - t[0], 1.7, -2.2, 0.05, 0.01)
+    data = FlightData(
+        t,
+        {"elevator_rad": elevator, "pitch_rate_radps": q},
+        {"elevator_rad": "rad", "pitch_rate_radps": "rad/s"},
+        source="ramp.csv",
+    )
+    model = StateSpaceModel.from_flight_data(
+        first_order,
+        observe,
+        data,
+        inputs=["elevator_rad"],
+        parameters={"a": 1.0, "b": -1.0},
+        state_names=["pitch_rate_radps"],
+        output_names=["pitch_rate_radps"],
+    )
+    assert model.x0[0][0] == q[0]  # the first sample of the state's channel
+    np.testing.assert_array_equal(model.measured[:, 0], q)
+    result = fit_output_error(model, model.measured, model.theta0)
+    np.testing.assert_allclose(result.theta, [1.7, -2.2], rtol=1e-6)
+    with pytest.raises(InputError, match="throttle"):
+        StateSpaceModel.from_flight_data(
+            first_order, observe, data, inputs=["throttle"], parameters={"a": 1.0, "b": 1.0}, x0=[0]
+        )
+    gap = FlightData(
+        t,
+        {"elevator_rad": np.where((t > 101.0) & (t < 101.2), np.nan, elevator)},
+        {"elevator_rad": "rad"},
+        source="gappy.csv",
+    )
+    with pytest.raises(InputError, match=r"elevator_rad of gappy.csv has a gap at 101.0"):
+        StateSpaceModel.from_flight_data(
+            first_order,
+            observe,
+            gap,
+            inputs=["elevator_rad"],
+            parameters={"a": 1.0, "b": 1.0},
+            x0=[0],
+        )
+
+
 def test_a_diverging_run_raises_model_diverged():
     t = np.arange(0.0, 3.0, 0.01)
 

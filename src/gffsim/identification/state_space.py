@@ -148,6 +148,7 @@ class StateSpaceModel:
         self.relative_step = float(relative_step)
         self.absolute_step = float(absolute_step)
         self.vectorized = bool(vectorized)
+        self.measured: NDArray[np.float64] | None = None  # set by from_flight_data
 
         times = _as_list(t_s, "t_s")
         controls = _as_list(inputs, "inputs")
@@ -280,6 +281,98 @@ class StateSpaceModel:
             + tuple(initial_names)
             + tuple(f"bias_{self.output_names[j]}" for j in self.bias_index)
         )
+
+    @classmethod
+    def from_flight_data(
+        cls,
+        f: Function,
+        g: Function,
+        data: Any,
+        *,
+        inputs: Sequence[str],
+        parameters: Mapping[str, float],
+        x0: ArrayLike | Sequence[ArrayLike] | None = None,
+        **options: Any,
+    ) -> StateSpaceModel:
+        """The model on the time base and channels of flight data (one record or several).
+
+        The inputs are the named channels (SI, see ``gffsim.flightdata.CHANNEL_UNITS``);
+        ``measured`` is then set to the channels named like the outputs, when the data have
+        them, ready for :func:`~gffsim.identification.output_error.fit_output_error`.
+
+        Parameters
+        ----------
+        f, g
+            The state derivative and the outputs, as for :class:`StateSpaceModel`.
+        data
+            A :class:`~gffsim.flightdata.FlightData`, or a list of them (one per manoeuvre).
+        inputs
+            The channel names that make up u, in order.
+        parameters
+            Every model parameter by name with its value, as for :class:`StateSpaceModel`.
+        x0
+            The initial state(s); None: the first sample of the channels named like the states
+            (``state_names`` is then required).
+        **options
+            Any other keyword of :class:`StateSpaceModel` (``estimate``, ``output_names``,
+            ``state_names``, ``output_biases``, ``integrator``, ...).
+
+        Returns
+        -------
+        StateSpaceModel
+            With ``measured`` (N, n_o) set when every output is a channel of the data.
+
+        Raises
+        ------
+        InputError
+            When a channel is missing (named, with the log message that would carry it) or an
+            input has a gap.
+        """
+        records = list(data) if isinstance(data, (list, tuple)) else [data]
+        if not records:
+            raise InputError("no flight data given")
+        if not inputs:
+            raise InputError("inputs must name at least one channel")
+        times = [np.asarray(record.time_s, dtype=float) for record in records]
+        controls = [
+            np.column_stack([np.asarray(record.channel(name), dtype=float) for name in inputs])
+            for record in records
+        ]
+        for k, (record, u) in enumerate(zip(records, controls, strict=True)):
+            bad = ~np.isfinite(u)
+            if bad.any():
+                column = int(np.flatnonzero(bad.any(axis=0))[0])
+                first = int(np.flatnonzero(bad[:, column])[0])
+                raise InputError(
+                    f"input channel {inputs[column]} of {getattr(record, 'source', f'record {k}')} "
+                    f"has a gap at {times[k][first]:.3f} s; choose a window without it"
+                )
+        if x0 is None:
+            states = options.get("state_names")
+            if states is None:
+                raise InputError("give x0, or state_names that are channels of the data")
+            starts = [
+                np.array([float(record.channel(name)[0]) for name in states]) for record in records
+            ]
+            x0 = starts if len(records) > 1 else starts[0]
+        several = len(records) > 1
+        model = cls(
+            f,
+            g,
+            x0,
+            times if several else times[0],
+            controls if several else controls[0],
+            parameters=parameters,
+            **options,
+        )
+        if all(name in record for record in records for name in model.output_names):
+            model.measured = np.concatenate(
+                [
+                    np.column_stack([record.channel(name) for name in model.output_names])
+                    for record in records
+                ]
+            )
+        return model
 
     # -- the parameter vector θ = [estimated parameters, initial states, output biases] ----------
     @property
