@@ -40,7 +40,7 @@ __all__ = [
     "fit_output_error",
 ]
 
-# above this |r| two estimates are reported as correlated (Klein & Morelli ch. 6 use 0.9)
+# above this |r| two estimates are reported as correlated (a usual limit in flight testing)
 CORRELATION_LIMIT = 0.9
 # Unidentifiable: the information matrix scaled to a unit diagonal (so that units do not matter)
 # has a singular value under SINGULAR_LIMIT of its largest (for two parameters, |r| > 1 − 2e-8),
@@ -337,7 +337,8 @@ def fit_output_error(
         The measured outputs z (N, n_o), in the model's output units; NaN marks a missing
         sample, which is left out of the cost.
     theta0
-        Starting parameters (p,), for example the equation-error estimates.
+        Starting parameters (p,), for example the equation-error estimates; clipped into the
+        bounds.
     lower, upper
         Bounds on θ (p,) or one number for all; ±inf (the default) for none.
     segments
