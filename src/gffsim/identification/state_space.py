@@ -10,7 +10,7 @@ The sensitivities ∂y/∂θ are finite differences taken by **one** vectorised 
 p + 1 (forward) or 2p + 1 (central) perturbed parameter sets: f and g receive a leading batch
 axis. Output biases enter linearly and their sensitivities are exact (1).
 
-Integrators (Klein & Morelli ch. 6; SIDPAC ``runge``/``adamb3a``):
+Integrators (the second is SIDPAC's ``adamb3a``, which ``nldyn`` uses):
 
 - ``"rk4"``: classical Runge-Kutta, one step per sample interval, the inputs at the interval's
   midpoint interpolated (linear) or held (zoh);
