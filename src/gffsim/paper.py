@@ -1,6 +1,8 @@
 """Reproduce COB-2021-1010 with the embedded GFF: the wind-tunnel blockage table and Fig 6
 (§3, §5.1), then parameters, trim, Figs 7 and 8 and the stability verdict (§5.2), with the modes
-and handling qualities the paper does not compute.
+and handling qualities the paper does not compute, and the paper's loop (§5.2-6): a synthetic
+flight test identified with the wind-tunnel lift curve held fixed
+(:mod:`gffsim.identification.paper_loop`).
 
 The paper does not state the flight condition or the doublet of its Figs 7 and 8; gffsim uses
 40 m/s at 100 m, level, and a 1 deg elevator doublet starting at 1 s with a 0.5 s half-period.
@@ -198,6 +200,7 @@ PAPER_FILES = {
     "fig7": "fig7_steady.png",
     "fig8": "fig8_doublet.png",
     "fig8_whole_run": "fig8_doublet_whole_run.png",
+    "fig_identification": "fig_identification_fit.png",
     "report": "report.md",
 }
 """The files :func:`reproduce_paper` writes, by role, in the order the report shows them."""
@@ -335,9 +338,14 @@ def _reproduce(folder: Path, aircraft: Aircraft) -> PaperReport:
     tunnel_text, tunnel_files = paper_section(folder)
     if tunnel_files.get("fig6") != files["fig6"]:
         raise RuntimeError(f"Fig 6 was written to {tunnel_files}, not {files['fig6']}")  # a bug
+    from gffsim.identification.paper_loop import paper_section as loop_section
+
+    loop_text, loop_files = loop_section(folder, aircraft)
+    if loop_files.get("fig_identification") != files["fig_identification"]:  # a bug
+        raise RuntimeError(f"the loop's figure went to {loop_files}")
     report = PaperReport(trimmed, steady, response, steady_drift, verdict, modes, handling, files)
     with atomic_text_writer(files["report"]) as stream:
-        stream.write(_markdown(report, aircraft, tunnel_text))
+        stream.write(_markdown(report, aircraft, tunnel_text) + "\n" + loop_text)
     return report
 
 
