@@ -56,6 +56,16 @@ def pymavlink_att(shared_log):
     return np.array(rows, dtype=np.float64)
 
 
+@pytest.fixture(scope="module")
+def data(shared_log):
+    return read_dataflash(shared_log)
+
+
+@pytest.fixture(scope="module")
+def summary(shared_log):
+    return log_summary(shared_log)
+
+
 def test_theta_is_pymavlinks_att_pitch_at_the_logs_own_times(shared_log, pymavlink_att):
     series, units, origins = extract_dataflash(shared_log)
     t, theta = series["theta_rad"]
@@ -65,8 +75,7 @@ def test_theta_is_pymavlinks_att_pitch_at_the_logs_own_times(shared_log, pymavli
     np.testing.assert_allclose(theta, np.radians(pymavlink_att[:, 1]), rtol=0, atol=1e-15)
 
 
-def test_on_the_time_base_theta_is_the_line_between_the_att_samples(shared_log, pymavlink_att):
-    data = read_dataflash(shared_log)
+def test_on_the_time_base_theta_is_the_line_between_the_att_samples(data, pymavlink_att):
     t_att, pitch = pymavlink_att[:, 0] * 1e-6, np.radians(pymavlink_att[:, 1])
     theta = data["theta_rad"]
     good = np.isfinite(theta)
@@ -78,17 +87,15 @@ def test_on_the_time_base_theta_is_the_line_between_the_att_samples(shared_log, 
     assert data.aircraft is None and data.source.endswith("center_0003.bin")
 
 
-def test_the_att_gaps_are_listed_and_left_empty_not_interpolated(shared_log, pymavlink_att):
+def test_the_att_gaps_are_listed_and_left_empty_not_interpolated(data, summary, pymavlink_att):
     t_att = pymavlink_att[:, 0] * 1e-6
     steps = np.diff(t_att)
     # README: gaps up to 1.5 s; the longest step between two ATT messages
     assert 1.4 < steps.max() < 1.5
-    summary = log_summary(shared_log)
     assert summary.message("ATT").largest_gap_s == pytest.approx(steps.max(), abs=1e-9)
     assert summary.message("ATT").rate_hz == pytest.approx(25.0, rel=0.02)  # README: 25 Hz median
     assert summary.message("ATT").count == 1037
 
-    data = read_dataflash(shared_log)
     limit = DEFAULT_GAP_FACTOR * np.median(steps)
     span = (t_att >= data.time_s[0] - 2) & (t_att <= data.time_s[-1])
     expected = [
@@ -109,8 +116,7 @@ def test_the_att_gaps_are_listed_and_left_empty_not_interpolated(shared_log, pym
         assert np.all(np.isfinite(theta[near]))
 
 
-def test_the_missing_channels_are_named_with_the_message_that_would_carry_them(shared_log):
-    summary = log_summary(shared_log)
+def test_the_missing_channels_are_named_with_the_message_that_would_carry_them(shared_log, summary):
     assert summary.found == {"theta_rad": "ATT.Pitch", "altitude_m": "POS.Alt (above sea level)"}
     carriers = {
         "airspeed_mps": "ARSP.Airspeed",
@@ -121,10 +127,12 @@ def test_the_missing_channels_are_named_with_the_message_that_would_carry_them(s
     }
     for channel, carrier in carriers.items():
         assert carrier in summary.missing[channel]
-        with pytest.raises(InputError) as caught:
-            read_dataflash(shared_log, require=["theta_rad", channel])
-        message = str(caught.value)
-        assert "\n" not in message and channel in message and carrier in message
+    with pytest.raises(InputError) as caught:
+        read_dataflash(shared_log, require=["theta_rad", "airspeed_mps"])
+    message = str(caught.value)
+    assert message == (
+        f"{shared_log}: no airspeed_mps in the log (it would come from ARSP.Airspeed)"
+    )
     # README: 1,081 PARM values; SERVO1-4_FUNCTION = 4/19/70/21, so servo 2 is the elevator
     assert summary.parameters == 1081
     assert _elevator_servos(_scan(shared_log).params, None) == (2,)

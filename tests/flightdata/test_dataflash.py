@@ -58,6 +58,11 @@ def pymavlink_messages(path: Path) -> tuple[dict[str, list[dict]], dict[str, flo
     return found, dict(reader.params), reader
 
 
+@pytest.fixture(scope="module")
+def mavlink(written):
+    return pymavlink_messages(written[1])
+
+
 def test_the_log_reads_back_as_the_csv_path_to_1e9(run, written, gff14):
     csv, log = written
     assert any("_meas_" in name for name in run.columns)  # measured signals are in the run
@@ -84,9 +89,8 @@ def test_the_log_reads_back_as_the_csv_path_to_1e9(run, written, gff14):
     assert from_log.gaps == ()
 
 
-def test_pymavlink_finds_every_message_unit_and_parameter(run, written, gff14):
-    _, log = written
-    messages, params, reader = pymavlink_messages(log)
+def test_pymavlink_finds_every_message_unit_and_parameter(run, mavlink, gff14):
+    messages, params, reader = mavlink
     n = run.time_s.size
     for name in MESSAGES:
         assert len(messages[name]) == n, name
@@ -112,9 +116,8 @@ def test_pymavlink_finds_every_message_unit_and_parameter(run, written, gff14):
     assert all(len(name) <= 16 for name in params)
 
 
-def test_field_precision_float64_exact_pwm_whole_microseconds(run, written):
-    _, log = written
-    messages, _, _ = pymavlink_messages(log)
+def test_field_precision_float64_exact_pwm_whole_microseconds(run, mavlink):
+    messages, _, _ = mavlink
     columns = dict(zip(run.columns, run.table().T, strict=True))
     pitch = np.array([m["Pitch"] for m in messages["ATT"]])
     np.testing.assert_array_equal(pitch, np.degrees(columns["theta_meas_rad"]))
@@ -135,9 +138,8 @@ def test_field_precision_float64_exact_pwm_whole_microseconds(run, written):
     np.testing.assert_allclose(pos - baro, pos[0], atol=1e-9)
 
 
-def test_the_airspeed_is_logged_as_equivalent_airspeed(run, written):
-    _, log = written
-    messages, _, _ = pymavlink_messages(log)
+def test_the_airspeed_is_logged_as_equivalent_airspeed(run, mavlink):
+    messages, _, _ = mavlink
     columns = dict(zip(run.columns, run.table().T, strict=True))
     eas = np.array([m["Airspeed"] for m in messages["ARSP"]])
     altitude = np.array([m["Alt"] for m in messages["POS"]])
@@ -179,3 +181,21 @@ def test_a_given_thrust_replaces_the_logged_one(written, gff14):
     _, log = written
     held = read_dataflash(log, aircraft=gff14, thrust_N=12.5)
     assert np.all(held["thrust_N"] == 12.5) and "given" in held.origins["thrust_N"]
+
+
+def test_equation_error_on_the_log_equals_the_csv_path(written, gff14):
+    """simulate -> .bin -> read -> regress gives the CSV path's estimates to 1e-9."""
+    from gffsim.identification.regression import least_squares
+
+    csv, log = written
+    estimates = []
+    for data in (read_csv(csv), read_dataflash(log, aircraft=gff14)):
+        names = ("alpha_rad", "pitch_rate_radps", "elevator_rad")
+        X = np.column_stack([data[n] for n in names])
+        result = least_squares(X, data["nz_g"], names=names)
+        estimates.append({k: (e.value, e.std_error) for k, e in result.parameters.items()})
+    assert estimates[0].keys() == estimates[1].keys() and "bias" in estimates[0]
+    for name, (value, error) in estimates[0].items():
+        again, again_error = estimates[1][name]
+        assert again == pytest.approx(value, rel=1e-9, abs=1e-12)
+        assert again_error == pytest.approx(error, rel=1e-9)
