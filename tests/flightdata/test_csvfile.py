@@ -277,3 +277,13 @@ def test_bad_parquet_columns_are_one_line(tmp_path) -> None:
     pq.write_table(pa.table({"time_s": [0.0, 1.0], "alpha_rad": [0.1, float("inf")]}), path)
     with pytest.raises(InputError, match="row 2, column 'alpha_rad' is infinite"):
         read_parquet(path)
+
+
+def test_rows_are_counted_as_the_lines_of_the_file(tmp_path) -> None:
+    """Row numbers are the file's line numbers (header line 1), blank lines included."""
+    bad_cell = write(tmp_path, "time_s,alpha_rad\n0,0.1\n\n0.1,0.2\n0.2,x\n")
+    with pytest.raises(InputError, match="row 5, column 'alpha_rad': 'x'"):
+        read_csv(bad_cell)
+    bad_time = write(tmp_path, "time_s,alpha_rad\n0,0.1\n\n0.1,0.2\n0.1,0.3\n", "t.csv")
+    with pytest.raises(InputError, match=r"row 5, column 'time_s': time 0\.1 does not increase"):
+        read_csv(bad_time)

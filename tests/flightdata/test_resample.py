@@ -1,6 +1,6 @@
 """resample_series and find_gaps: checked against closed forms and hand-counted gaps.
 
-The evidence issue 10 asks for: resampling never interpolates across a gap. The log-like series
+The evidence asked for: resampling never interpolates across a gap. The log-like series
 below have the timing of an ArduPilot ATT message (10 Hz with a few ms of jitter) and a 1.5 s
 dropout; every grid time inside the dropout must be NaN, and every grid time outside it must be
 the straight line between the two samples around it.

@@ -224,10 +224,13 @@ def read_csv(
     header = [name.strip() for name in header]
     columns = _quick_columns(text, len(header))
     if columns is None:  # empty cells, quotes or a bad cell: the careful way names it
-        rows = [row for row in reader if any(cell.strip() for cell in row)]
-        columns = _parse_cells(header, rows, label)
+        numbered = [(reader.line_num, row) for row in reader if any(c.strip() for c in row)]
+        lines = [line for line, _ in numbered]
+        columns = _parse_cells(header, [row for _, row in numbered], lines, label)
     else:
         _check_header(header, label)
+        # the line of each data row (numpy skipped the blank ones)
+        lines = [n for n, line in enumerate(text.splitlines(), start=1) if line.strip()][1:]
     return _flight_data(
         header,
         columns,
@@ -237,7 +240,7 @@ def read_csv(
         measured=measured,
         aircraft=aircraft,
         rate_hz=rate_hz,
-        first_row=2,
+        row_lines=lines,
     )
 
 
@@ -335,7 +338,7 @@ def read_parquet(
         measured=measured,
         aircraft=aircraft,
         rate_hz=rate_hz,
-        first_row=1,
+        row_lines=list(range(1, len(columns[0]) + 1 if columns else 1)),
     )
 
 
@@ -405,7 +408,7 @@ def _check_header(header: Sequence[str], label: str) -> None:
 
 
 def _parse_cells(
-    header: Sequence[str], rows: Sequence[Sequence[str]], label: str
+    header: Sequence[str], rows: Sequence[Sequence[str]], lines: Sequence[int], label: str
 ) -> list[NDArray[np.float64]]:
     """The columns of a CSV as float arrays, empty cells NaN; one line per bad cell."""
     width = len(header)
@@ -422,7 +425,7 @@ def _parse_cells(
     for r, row in enumerate(rows):
         if len(row) != width:
             raise InputError(
-                f"{label}: row {r + 2} has {len(row)} cells, the header has {width} columns"
+                f"{label}: row {lines[r]} has {len(row)} cells, the header has {width} columns"
             )
         for c, cell in enumerate(row):
             cell = cell.strip()
@@ -434,7 +437,7 @@ def _parse_cells(
                 value = math.nan
             if not math.isfinite(value):
                 raise InputError(
-                    f"{label}: row {r + 2}, column '{shown(header[c])}': '{shown(cell)}' "
+                    f"{label}: row {lines[r]}, column '{shown(header[c])}': '{shown(cell)}' "
                     "is not a finite number"
                 )
             table[r, c] = value
@@ -451,7 +454,7 @@ def _flight_data(
     measured: bool,
     aircraft: str | None,
     rate_hz: float | None,
-    first_row: int,
+    row_lines: Sequence[int],
 ) -> FlightData:
     """Pick, rename and convert the columns; resample when the time is not uniform."""
     by_name = dict(zip(header, columns, strict=True))
@@ -468,7 +471,7 @@ def _flight_data(
     empty = np.flatnonzero(np.isnan(time_s))
     if empty.size:
         raise InputError(
-            f"{label}: row {int(empty[0]) + first_row}, column '{shown(time_column)}': "
+            f"{label}: row {row_lines[int(empty[0])]}, column '{shown(time_column)}': "
             "the time is empty"
         )
     steps = np.diff(time_s)
@@ -476,7 +479,7 @@ def _flight_data(
     if back.size:
         i = int(back[0])
         raise InputError(
-            f"{label}: row {i + 1 + first_row}, column '{shown(time_column)}': time "
+            f"{label}: row {row_lines[i + 1]}, column '{shown(time_column)}': time "
             f"{time_s[i + 1]:.9g} does not increase (the row before has {time_s[i]:.9g})"
         )
 

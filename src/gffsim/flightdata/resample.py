@@ -229,7 +229,7 @@ def resample_series(
     )
 
 
-# -- helpers ----------------------------------------------------------------------------------
+# -- checks ------------------------------------------------------------------------------------
 def _times(t_s: ArrayLike, what: str) -> NDArray[np.float64]:
     try:
         times = np.asarray(t_s, dtype=np.float64)
