@@ -42,7 +42,7 @@ def cm_candidates(validation_file):
 def test_twin_otter_cm_gets_the_model_of_sidpacs_demo(cm_candidates):
     candidates, responses = cm_candidates
     result = stepwise_regression(candidates, responses["Cm"])
-    # the validation note: totter_demo's swr session adds alpha, elevator, qhat, alpha*elevator,
+    # SIDPAC totter_demo's swr session adds alpha, elevator, qhat, alpha*elevator,
     # then removes alpha*elevator, leaving [alpha, qhat, elevator, bias]
     assert result.selected == ("alpha_rad", "qhat", "elevator_rad")
     added = [step.name for step in result.steps if step.action == "add"]
