@@ -272,3 +272,22 @@ def test_twin_otter_through_flight_data(totter) -> None:
     rms = np.sqrt(np.mean((cm - sidpac) ** 2))
     assert rms < 0.1 * np.std(sidpac)
     assert np.corrcoef(cm, sidpac)[0, 1] > 0.99
+
+
+def test_simulate_csv_gives_cz_from_its_load_factor(gff14, trim_40mps, tmp_path) -> None:
+    """simulate's CSV has nz_g, not a_z: a_z = -g n_z (its definition in the observation
+    model), so CZ still equals the aerodynamic model's; CX needs a_x, which it lacks."""
+    from gffsim.flightdata.csvfile import read_csv
+
+    run = simulate(gff14, trim_40mps, 2.0, elevator=doublet(math.radians(1.0), 0.5, 0.5))
+    data = read_csv(run.to_csv(tmp_path / "run.csv"))
+    derived = with_derived(data, gff14)
+    truth = aero_coefficients(
+        run.alpha_rad, run.pitch_rate_radps, run.airspeed_mps, run.elevator_rad, gff14
+    )
+    alpha = run.alpha_rad
+    body_cz = -truth.lift * np.cos(alpha) - truth.drag * np.sin(alpha)
+    np.testing.assert_allclose(derived["CZ"], body_cz, atol=1e-12)
+    assert "a_z = -g nz_g" in derived.origins["CZ"]
+    assert "CX not derived: no a_x_mps2 in the data" in derived.notes
+    assert "CX" not in derived and "CL" not in derived

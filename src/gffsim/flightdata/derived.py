@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gffsim.atmosphere import GAS_CONSTANT_JPKGK, density_kgpm3
+from gffsim.atmosphere import GAS_CONSTANT_JPKGK, GRAVITY_MPS2, density_kgpm3
 from gffsim.errors import InputError
 from gffsim.flightdata.data import FlightData
 from gffsim.flightdata.resample import missing_gaps
@@ -228,7 +228,8 @@ def with_derived(
     ----------
     data
         Flight data in SI (``airspeed_mps``, ``pitch_rate_radps``, ``alpha_rad``,
-        ``a_x_mps2``, ``a_z_mps2``, ``thrust_N``, and for q̄ a measured
+        ``a_x_mps2``, ``a_z_mps2`` (or, without it, the load factor ``nz_g``, a_z = −g n_z),
+        ``thrust_N``, and for q̄ a measured
         ``dynamic_pressure_Pa``, else ``density_kgpm3``, else ``pressure_Pa`` with
         ``temperature_K``, else ``altitude_m`` through the standard atmosphere). An existing
         ``pitch_acceleration_radps2`` is used as it is; the other derived channels are
@@ -262,6 +263,11 @@ def with_derived(
     missing: dict[str, str] = {}  # derived channel -> the input it lacks
     new: dict[str, NDArray[np.float64]] = {}
     origins: dict[str, str] = {}
+    a_z = data["a_z_mps2"] if "a_z_mps2" in have else None
+    a_z_origin = "a_z"
+    if a_z is None and "nz_g" in have:  # a load factor (simulate's CSV): n_z = -a_z / g
+        a_z, a_z_origin = -GRAVITY_MPS2 * data["nz_g"], "a_z = -g nz_g"
+        have.add("a_z_mps2")
 
     speed = data["airspeed_mps"] if "airspeed_mps" in have else None
     if speed is not None:
@@ -313,12 +319,10 @@ def with_derived(
             qbar = dynamic_pressure(rho, data["airspeed_mps"])
     if qbar is not None:
         thrust = data["thrust_N"] if "thrust_N" in have else None
-        if not lacks(("CZ", "CL", "CD"), ("a_z_mps2",)):
-            _, cz = force_coefficients(
-                0.0, data["a_z_mps2"], 0.0, qbar, aircraft.mass_kg, aircraft.wing_area_m2
-            )
+        if not lacks(("CZ", "CL", "CD"), ("a_z_mps2",)) and a_z is not None:
+            _, cz = force_coefficients(0.0, a_z, 0.0, qbar, aircraft.mass_kg, aircraft.wing_area_m2)
             new["CZ"] = cz
-            origins["CZ"] = f"m a_z / (q̄ S), {rho_origin}"
+            origins["CZ"] = f"m a_z / (q̄ S), {a_z_origin}, {rho_origin}"
         if not lacks(("CX", "CL", "CD"), ("a_x_mps2", "thrust_N")):
             cx, _ = force_coefficients(
                 data["a_x_mps2"],
