@@ -171,3 +171,24 @@ def test_missing_file_is_exit_2(capsys, tmp_path):
         capsys, tmp_path / "none.csv", "--response", "Cm", "--regressors", "qhat"
     )
     assert code == 2 and "none.csv" in err
+
+
+def test_samples_in_a_gap_are_left_out_and_said(capsys, flights, tmp_path):
+    _, (path, _) = flights
+    lines = path.read_text().splitlines()
+    column = lines[0].split(",").index("alpha_rad")
+    rows = [line.split(",") for line in lines[1:]]
+    for row in rows[300:320]:  # 0.2 s without alpha
+        row[column] = ""
+    gapped = tmp_path / "gap.csv"
+    gapped.write_text("\n".join([lines[0], *(",".join(r) for r in rows)]) + "\n")
+    args = ["--response", "Cm", "--regressors", "alpha_rad,qhat,elevator_rad", "--json"]
+    code, out, err = regress(capsys, gapped, *args)
+    assert code == 0, err
+    assert "20 samples inside gaps" in err
+    result = json.loads(out)
+    assert result["data"]["samples"] == len(rows) - 20
+    assert result["data"]["samples_in_gaps_left_out"] == 20
+    _, whole, _ = regress(capsys, path, *args)
+    for name, estimate in json.loads(whole)["parameters"].items():
+        assert result["parameters"][name]["value"] == pytest.approx(estimate["value"], rel=1e-3)
