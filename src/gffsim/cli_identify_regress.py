@@ -11,6 +11,7 @@ matplotlib.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -334,7 +335,10 @@ def regress(
                     "action": step.action,
                     "regressor": step.name,
                     "model": list(step.selected),
-                    "partial_f": dict(step.partial_f),
+                    # an exact fit has an infinite partial F: null in JSON
+                    "partial_f": {
+                        k: (v if math.isfinite(v) else None) for k, v in step.partial_f.items()
+                    },
                     "partial_correlation_squared": dict(step.partial_correlation_squared),
                     "pse": step.pse,
                     "press": step.press,
