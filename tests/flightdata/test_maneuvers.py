@@ -126,3 +126,17 @@ def test_threshold_and_other_channels(flight) -> None:
 def test_bad_arguments(flight, kwargs, message) -> None:
     with pytest.raises(InputError, match=message):
         find_maneuvers(flight[0], **kwargs)
+
+
+def test_quantised_servo_output(flight) -> None:
+    """An elevator read from servo pulse widths: 1 us steps of 0.0625 deg, flickering by one
+    step around trim in 10 % of the samples, no other noise."""
+    t = flight[0].time_s
+    rng = np.random.default_rng(8)
+    lsb = math.radians(0.0625)
+    flicker = lsb * (rng.random(t.size) < 0.1)
+    exact = TRIM + doublet(math.radians(2.0), 20.0, 0.5)(t) + flicker
+    values = np.round(exact / lsb) * lsb
+    (m,) = find_maneuvers(record(values, t))
+    assert m.kind == "doublet"
+    assert abs(m.start_s - 20.0) <= 2 * DT + 1e-9 and abs(m.end_s - 21.0) <= 2 * DT + 1e-9

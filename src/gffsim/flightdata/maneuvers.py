@@ -132,10 +132,12 @@ def find_maneuvers(
     t = data.time_s
 
     sigma = _noise_sigma(values)
-    limit = threshold if threshold is not None else max(_NOISE_SIGMAS * sigma, min_amplitude)
-    # a floor for exact (noise-free) records: rounding is not a manoeuvre
-    scale = float(np.nanmax(np.abs(values))) if np.any(finite) else 0.0
-    quiet_band = max(_QUIET_SIGMAS * sigma, 1e-9 * max(scale, 1.0), 1e-3 * limit)
+    default_limit = max(_NOISE_SIGMAS * sigma, min_amplitude)
+    limit = threshold if threshold is not None else default_limit
+    # back at trim: within 3 sigma, or half the default threshold for a record without noise
+    # (a servo's pulse-width steps); never below rounding
+    scale = float(np.nanmax(np.abs(values)))
+    quiet_band = max(_QUIET_SIGMAS * sigma, 0.5 * default_limit, 1e-9 * max(scale, 1.0))
 
     # the running median of every sample follows a retrim (a median keeps the step) and
     # ignores a manoeuvre shorter than half its window; then again from the quiet samples only
