@@ -122,23 +122,10 @@ def _prepared(
         from gffsim.cli import load_aircraft
 
         aircraft = load_aircraft(aircraft_name)
-        flight = with_derived(_with_body_z_force(flight), aircraft, require=derived)
+        flight = with_derived(flight, aircraft, require=derived)
     if start_s is not None or end_s is not None:
         flight = flight.window(start_s, end_s)
     return flight, aircraft
-
-
-def _with_body_z_force(flight: FlightData) -> FlightData:
-    """a_z_mps2 = -g n_z from a simulate CSV's nz_g (the body-axis load factor, positive up)
-    when the data has no body-axis z specific force of its own."""
-    if "a_z_mps2" in flight or "nz_g" not in flight:
-        return flight
-    from gffsim.atmosphere import GRAVITY_MPS2
-
-    return flight.with_channels(
-        {"a_z_mps2": -GRAVITY_MPS2 * flight["nz_g"]},
-        origins={"a_z_mps2": "-g nz_g"},
-    )
 
 
 def _columns(
