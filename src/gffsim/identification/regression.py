@@ -166,8 +166,13 @@ def _xrx_fft(rows: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.fl
     n = v.size
     p = rows.shape[0]
     length = fft.next_fast_len(2 * n - 1, real=True)
-    # the residual and every regressor in one call, on every core (as numpy's products are)
-    spectra = fft.rfft(np.vstack([rows, v]), n=length, axis=1, workers=-1)
+    # the residual and every regressor, zero-padded in one buffer, transformed in one call on
+    # every core (as numpy's products are)
+    padded = np.zeros((p + 1, length))
+    padded[:p, :n] = rows
+    padded[p, :n] = v
+    spectra = fft.rfft(padded, axis=1, workers=-1, overwrite_x=True)
+    del padded
     parts = spectra.view(np.float64).reshape(p + 1, -1, 2)
     power = np.einsum("ij,ij->i", parts[p], parts[p]) / n  # |V(f)|^2 / N
     weights = np.full(power.size, 2.0)
