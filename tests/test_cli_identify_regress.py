@@ -145,6 +145,14 @@ def test_readable_table(capsys, flights):
     code, out, _ = regress(capsys, path, "--response", "Cm", "--regressors", "alpha_rad,qhat")
     assert code == 0
     assert "std error" in out and "bias" in out and "R^2" in out
+    _, (first, second) = flights
+    code, out, _ = regress(
+        capsys, first, "--response", "Cm", "--stepwise", "alpha_rad,qhat,elevator_rad",
+        "--predict", second,
+    )  # fmt: skip
+    assert code == 0
+    assert "chosen (least PSE): alpha_rad, qhat, elevator_rad" in out
+    assert "prediction on" in out and "bias re-estimated" in out
 
 
 @pytest.mark.parametrize(
