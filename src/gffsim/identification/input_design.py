@@ -656,8 +656,16 @@ def fisher_covariance(
     scaled = s * (np.sqrt(w) / sigma)[None, :, None]  # R^-1/2 S, rate-weighted
     flat = scaled.reshape(-1, s.shape[2])
     information = flat.T @ flat
-    eigenvalues = np.linalg.eigvalsh(information)
-    if eigenvalues[0] <= 1e-12 * eigenvalues[-1]:
+    diagonal = np.diag(information)
+    if not np.all(diagonal > 0):
+        raise NoSolutionError(
+            f"the design's outputs do not change with parameter {int(np.argmin(diagonal))} "
+            "(numbered from 0): it is not identifiable from this input"
+        )
+    # the information scaled to a unit diagonal: its conditioning does not depend on units
+    scale = 1.0 / np.sqrt(diagonal)
+    eigenvalues = np.linalg.eigvalsh(information * np.outer(scale, scale))
+    if eigenvalues[0] <= 1e-10:
         raise NoSolutionError(
             "the design's Fisher information is singular: some parameter combination does "
             "not change the outputs (not identifiable from this input)"
