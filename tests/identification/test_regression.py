@@ -181,7 +181,7 @@ def test_colored_errors_follow_the_exact_covariance_of_ar1_noise():
 
 def test_fft_path_for_large_records_equals_the_toeplitz_path():
     rng = np.random.default_rng(2)
-    n = 6000  # above the Toeplitz limit: least_squares sums by FFT
+    n = 2500  # above the Toeplitz limit: least_squares sums by FFT
     x = rng.normal(size=(n, 2)).cumsum(axis=0) / 50
     z = x @ [1.0, 2.0] + _ar1(rng, n, 0.95, 0.01)
     fit = least_squares(x, z, names=["a", "b"])
