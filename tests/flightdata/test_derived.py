@@ -146,16 +146,26 @@ def test_missing_inputs_are_named(flight) -> None:
         with_derived(data, aircraft, require=["Cq"])
 
 
-def test_not_flying_is_one_line(gff14) -> None:
-    t = np.arange(5) * 0.1
+def test_not_flying_is_a_gap_and_never_flying_an_error(gff14) -> None:
+    t = np.arange(6) * 0.1
     data = FlightData(
         t,
-        {"airspeed_mps": [0.3, 5, 5, 5, 5], "pitch_rate_radps": np.zeros(5)},
+        {"airspeed_mps": [0.3, 0.5, 5, 5, 5, 5], "pitch_rate_radps": np.full(6, 0.1)},
         {"airspeed_mps": "m/s", "pitch_rate_radps": "rad/s"},
         source="hover.ulg",
     )
-    with pytest.raises(InputError, match=r"hover\.ulg: airspeed_mps is 0\.3 m/s at t = 0 s"):
-        with_derived(data, gff14)
+    derived = with_derived(data, gff14)
+    qhat = derived["qhat"]
+    assert np.all(np.isnan(qhat[:2]))
+    np.testing.assert_allclose(qhat[2:], 0.1 * gff14.mean_chord_m / 10.0)
+    assert derived.gaps_of("qhat") == (Gap("qhat", 0.0, float(t[2])),)
+    assert np.all(np.isfinite(derived["pitch_acceleration_radps2"]))  # q-dot needs no speed
+    assert any("2 samples between 0 s and 0.1 s" in note for note in derived.notes)
+    hover = FlightData(
+        t, {"airspeed_mps": np.full(6, 0.2)}, {"airspeed_mps": "m/s"}, source="hover.ulg"
+    )
+    with pytest.raises(InputError, match=r"hover\.ulg: airspeed_mps is below 1 m/s throughout"):
+        with_derived(hover, gff14)
 
 
 def test_gaps_carry_into_what_is_derived(flight) -> None:

@@ -112,6 +112,9 @@ def test_threshold_and_other_channels(flight) -> None:
     assert all(m.peak > math.radians(1.7) for m in big)
     with pytest.raises(InputError, match="no channel 'throttle'"):
         find_maneuvers(data, channel="throttle")
+    no_elevator = FlightData(data.time_s, {"theta_rad": data["elevator_rad"]}, {"theta_rad": "rad"})
+    with pytest.raises(InputError, match="no channel 'elevator_rad' \\(it comes from AETR"):
+        find_maneuvers(no_elevator)
 
 
 @pytest.mark.parametrize(

@@ -251,7 +251,9 @@ def with_derived(
     ------
     InputError
         If a required channel cannot be derived (the message names the input missing and the
-        log message that carries it), or the airspeed is below :data:`MIN_AIRSPEED_MPS`.
+        log message that carries it), or the airspeed is below :data:`MIN_AIRSPEED_MPS`
+        throughout. Where it is below only in part (the ground roll, a hover), q̂ and the
+        coefficients are NaN there, in a gap of their own, and the notes say so.
     """
     wanted = list(require)
     unknown = [name for name in wanted if name not in DERIVED_CHANNELS]
@@ -270,15 +272,25 @@ def with_derived(
         have.add("a_z_mps2")
 
     speed = data["airspeed_mps"] if "airspeed_mps" in have else None
+    ground_note: tuple[str, ...] = ()
+    slow = np.zeros(data.n_samples, dtype=bool)
     if speed is not None:
-        slow = np.flatnonzero(np.isfinite(speed) & (speed < MIN_AIRSPEED_MPS))
-        if slow.size:
-            k = int(slow[0])
+        slow = np.isfinite(speed) & (speed < MIN_AIRSPEED_MPS)
+        if np.all(slow | ~np.isfinite(speed)):
             raise InputError(
-                f"{data.source}: airspeed_mps is {speed[k]:.3g} m/s at t = {data.time_s[k]:.6g} s; "
-                f"q̂ and the coefficients need flight (above {MIN_AIRSPEED_MPS:g} m/s): choose "
-                "a window in flight (--from/--to)"
+                f"{data.source}: airspeed_mps is below {MIN_AIRSPEED_MPS:g} m/s throughout; "
+                "q̂ and the coefficients need flight: choose a window in flight (--from/--to)"
             )
+        if slow.any():
+            # not flying (on the ground, hovering): q̂ and the coefficients have no meaning
+            speed = np.where(slow, np.nan, speed)
+            first, last = data.time_s[slow][0], data.time_s[slow][-1]
+            ground_note = (
+                f"q̂ and the coefficients are left out (a gap) at the {np.count_nonzero(slow)} "
+                f"samples between {first:.6g} s and {last:.6g} s where airspeed_mps is below "
+                f"{MIN_AIRSPEED_MPS:g} m/s",
+            )
+    airspeed = speed if speed is not None else np.full(data.n_samples, np.nan)
 
     def lacks(names: tuple[str, ...], inputs: tuple[str, ...]) -> bool:
         absent = [n for n in inputs if n not in have]
@@ -289,7 +301,7 @@ def with_derived(
 
     if not lacks(("qhat",), ("pitch_rate_radps", "airspeed_mps")):
         new["qhat"] = nondimensional_pitch_rate(
-            data["pitch_rate_radps"], data["airspeed_mps"], aircraft.mean_chord_m
+            data["pitch_rate_radps"], airspeed, aircraft.mean_chord_m
         )
         origins["qhat"] = "pitch_rate_radps c / (2 airspeed_mps)"
 
@@ -310,13 +322,14 @@ def with_derived(
     qbar = None
     if "dynamic_pressure_Pa" in have:  # measured by the air-data system
         qbar, rho_origin = data["dynamic_pressure_Pa"], "q̄ from dynamic_pressure_Pa"
+        qbar = np.where(slow, np.nan, qbar)
     elif not lacks(coefficients, ("airspeed_mps",)):
         rho, rho_origin = _density(data)
         if rho is None:
             for name in coefficients:
                 missing.setdefault(name, rho_origin)
         else:
-            qbar = dynamic_pressure(rho, data["airspeed_mps"])
+            qbar = dynamic_pressure(rho, airspeed)
     if qbar is not None:
         thrust = data["thrust_N"] if "thrust_N" in have else None
         if not lacks(("CZ", "CL", "CD"), ("a_z_mps2",)) and a_z is not None:
@@ -376,7 +389,7 @@ def with_derived(
         source=out.source,
         aircraft=out.aircraft if out.aircraft is not None else aircraft.name,
         gaps=tuple(sorted(gaps, key=lambda g: (g.start_s, g.channel))),
-        notes=(*out.notes, *notes),
+        notes=(*out.notes, *ground_note, *notes),
         origins=out.origins,
     )
 

@@ -41,6 +41,12 @@ KINDS = ("doublet", "3211", "multisine", "pulse", "other")
 _NOISE_SIGMAS = 5.0  # excited: further from trim than this many noise sigmas
 _QUIET_SIGMAS = 3.0  # back at trim: within this many
 _MAD_TO_SIGMA = 1.4826  # sigma of a normal distribution per median absolute deviation
+_CARRIED_BY = {
+    "elevator_rad": (
+        "AETR.Elev or the RCOU output of SERVOn_FUNCTION 19 in an ArduPilot log, "
+        "actuator_outputs in a PX4 log"
+    ),
+}
 
 
 @dataclass(frozen=True)
@@ -113,7 +119,8 @@ def find_maneuvers(
     InputError
         If the data has no such channel (naming it) or an argument is out of range.
     """
-    values = np.asarray(data.channel(channel), dtype=np.float64)
+    carried_by = _CARRIED_BY.get(channel)
+    values = np.asarray(data.channel(channel, carried_by=carried_by), dtype=np.float64)
     for name, value, low in (
         ("min_amplitude", min_amplitude, 0.0),
         ("min_duration_s", min_duration_s, 0.0),
