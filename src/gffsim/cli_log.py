@@ -50,11 +50,11 @@ def _aircraft(name: str | None) -> Any:
 
 @click.group()
 def log() -> None:
-    """Flight logs: what an ArduPilot .bin or PX4 .ulg holds, and its channels as CSV.
+    """Flight logs (ArduPilot .bin, PX4 .ulg): info and convert.
 
-    The channels are gffsim's (theta_rad, pitch_rate_radps, airspeed_mps, ...) in SI units, on
-    the log's own clock (seconds since boot). Reading logs needs the logs extra:
-    pip install "gffsim[logs]".
+    log info lists what a log holds; log convert writes its channels as CSV. The channels are
+    gffsim's (theta_rad, pitch_rate_radps, airspeed_mps, ...) in SI units, on the log's own
+    clock (seconds since boot). Reading logs needs the logs extra: pip install "gffsim[logs]".
     """
 
 

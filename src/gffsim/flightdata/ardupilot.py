@@ -133,7 +133,10 @@ class _Log:
         return bool(self.stamps_s.get(message))
 
     def series(self, message: str, name: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Time [s] and values of one field, in time order, NaN values dropped."""
+        """Time [s] and values of one field, in time order, NaN values dropped (empty when
+        this log's format of the message has no such field)."""
+        if name not in self.fields.get(message, {}):
+            return np.empty(0), np.empty(0)
         t = np.asarray(self.stamps_s[message], dtype=np.float64)
         v = np.asarray(self.fields[message][name], dtype=np.float64)
         keep = np.isfinite(t) & np.isfinite(v)
