@@ -149,3 +149,29 @@ def test_no_convergence_is_exit_1_with_the_reason_and_no_file(capsys, csv_path, 
     assert "did not converge" in err and err.count("\n") == 1
     assert json.loads(out)["converged"] is False
     assert not new.exists()
+
+
+def test_a_dataflash_log_gives_the_estimates_of_the_csv(capsys, flight, csv_path, tmp_path):
+    """Round trip: the flight written as an ArduPilot .bin and read back through pymavlink
+    gives, identified, the estimates of the same log converted to CSV to 1e-9, and those of
+    the original CSV to a millionth of their standard error (the log keeps time in whole
+    microseconds: its numbers differ by 1e-14, which the optimiser's stopping point carries
+    to about 1e-8)."""
+    pytest.importorskip("pymavlink")
+    from gffsim.flightdata.dataflash import write_dataflash
+    from gffsim.flightdata.read import read_flight_data
+
+    log = write_dataflash(flight, tmp_path / "flight.bin", aircraft="gff14")
+    converted = write_csv(read_flight_data(log, aircraft="gff14"), tmp_path / "converted.csv")
+    names = ("Cm0", "Cm_q_per_rad", "Cm_delta_e_per_rad")
+    args = ["--estimate", ",".join(names), "--estimate-initial-state", "--json"]
+    answers = {}
+    for label, path in (("csv", csv_path), ("log", log), ("converted", converted)):
+        code, out, err = run(capsys, path, *args)
+        assert code == 0, err
+        answers[label] = json.loads(out)["parameters"]
+    for name in names:
+        log_value = answers["log"][name]["value"]
+        assert log_value == pytest.approx(answers["converted"][name]["value"], abs=1e-9)
+        csv = answers["csv"][name]
+        assert abs(log_value - csv["value"]) < 1e-6 * csv["std_error_white"]

@@ -34,6 +34,7 @@ DEFAULT_NOISE: Mapping[str, float] = {
 Pixhawk-class installation (pitot, vane, attitude, rate gyro, barometer, accelerometer)."""
 
 _STATES = ("airspeed_mps", "alpha_rad", "theta_rad", "pitch_rate_radps", "altitude_m")
+_MEASURED = (*_STATES, "nz_g", "a_x_mps2", "a_z_mps2")
 
 
 def synthetic_flight(
@@ -75,9 +76,11 @@ def synthetic_flight(
     -------
     FlightData
         ``airspeed_mps``, ``alpha_rad``, ``theta_rad``, ``pitch_rate_radps``, ``altitude_m``,
-        ``nz_g`` (measured; in turbulence the airspeed and alpha the air-relative ones a pitot
-        and a vane sense), ``elevator_rad`` and ``thrust_N`` (absolute), time from 0.
+        ``nz_g``, ``a_x_mps2``, ``a_z_mps2`` (measured; in turbulence the airspeed and alpha
+        the air-relative ones a pitot and a vane sense), ``elevator_rad`` and ``thrust_N``
+        (absolute), time from 0.
     """
+    from gffsim.dynamics.longitudinal import observations
     from gffsim.inputs import Sampled
     from gffsim.simulate import simulate
     from gffsim.trim import trim
@@ -90,8 +93,10 @@ def synthetic_flight(
         raise InputError(f"rate_hz = {rate_hz!r} must be 1 to 1000 Hz")
     stds = dict(DEFAULT_NOISE if noise is None else noise)
     for name, std in stds.items():
-        if name not in (*_STATES, "nz_g"):
-            raise InputError(f"noise for '{shown(name)}': the measured channels are {_STATES}")
+        if name not in _MEASURED:
+            raise InputError(
+                f"noise for '{shown(name)}': the measured channels are {', '.join(_MEASURED)}"
+            )
         if not (math.isfinite(std) and std >= 0):
             raise InputError(f"noise for {name} = {std!r} must be 0 or more")
     time_s = np.arange(u.size) / rate_hz  # the samples of simulate, k / rate_hz
@@ -113,6 +118,15 @@ def synthetic_flight(
         )
     truth = {name: run.states[:, k] for k, name in enumerate(_STATES)}
     truth["nz_g"] = run.extra["nz_g"]
+    # what body-axis accelerometers at the centre of gravity read (the observation model)
+    seen = observations(
+        run.states,
+        run.inputs,
+        aircraft,
+        gust_u_mps=run.extra.get("gust_u_mps"),
+        gust_w_mps=run.extra.get("gust_w_mps"),
+    )
+    truth["a_x_mps2"], truth["a_z_mps2"] = seen["ax_mps2"], seen["az_mps2"]
     for name in ("airspeed_mps", "alpha_rad"):  # in wind, the pitot and the vane sense the air
         if f"air_{name}" in run.extra:
             truth[name] = run.extra[f"air_{name}"]
