@@ -228,6 +228,38 @@ def test_a_constant_thrust_estimated_when_the_log_has_none(clean, truth, base):
     assert abs(thrust.value - clean["thrust_N"][0]) < 3 * thrust.std_error_white
 
 
+def test_the_throttle_drives_the_engine_as_simulate_flies_it(base):
+    """inputs elevator_rad, throttle: the spool starts in equilibrium at the first throttle and
+    follows the logged throttle; the model reproduces simulate with its engine to 1e-9."""
+    from gffsim.vehicle import FlightTestSetup
+
+    trimmed = gffsim.trim(base, 40.0, 100.0)
+    t = np.arange(501) / RATE_HZ
+    elevator = three_two_one_one(math.radians(0.5), 1.0, 0.3)(t)
+    opened = np.where(t >= 4.0, 0.1, 0.0)  # the throttle opened by a tenth at 4 s
+    run = gffsim.simulate(
+        base,
+        trimmed,
+        10.0,
+        elevator=Sampled(t, elevator, "zoh"),
+        throttle_increment=Sampled(t, opened, "zoh"),
+        setup=FlightTestSetup(engine=True),
+        rate_hz=RATE_HZ,
+    )
+    channels = {name: run.states[:, k] for k, name in enumerate([*OUTPUTS, "altitude_m"])}
+    channels["elevator_rad"] = run.inputs[:, 0]
+    channels["throttle"] = trimmed.throttle + opened
+    data = FlightData(
+        run.time_s, channels, {n: gffsim.flightdata.CHANNEL_UNITS[n] for n in channels}
+    )
+    model = AircraftModel(
+        base, data, ["Cm0"], inputs=["elevator_rad", "throttle"], balance_start=False
+    )
+    y = model.outputs([base.aero.cm0])
+    np.testing.assert_allclose(y, run.states[:, :4], rtol=0, atol=1e-9)
+    assert run.inputs[-1, 1] > run.inputs[0, 1] + 10.0  # the spool did move the thrust
+
+
 def test_a_run_that_leaves_the_alpha_range_raises_model_diverged(clean, base):
     model = AircraftModel(base, clean, ["Cm0"], balance_start=False)
     with pytest.raises(ModelDivergedError, match="alpha"):
