@@ -169,3 +169,18 @@ def test_simulate_log_is_checked_before_the_work(capsys, tmp_path, monkeypatch, 
     code, out, err = simulate(capsys, "--duration", "2", "--out", "run.csv", "--log", log)
     assert code == 2 and out == "" and words in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "run.csv").exists()
+
+
+def test_a_corrupt_log_gives_one_line_and_none_of_pymavlinks_chatter(
+    capfd, validation_file, tmp_path
+):
+    raw = validation_file(BIN).read_bytes()
+    bad = tmp_path / "bad.bin"
+    bad.write_bytes(raw[:300_000] + bytes(50) + raw[300_050:])  # 42 bytes belong to no message
+    code = main(["log", "info", str(bad)])
+    out, err = capfd.readouterr()  # what reached the file descriptors, C code's writes too
+    assert code == 2 and out == ""
+    assert err.strip().splitlines() == [
+        f"gffsim: error: {bad}: the DataFlash log is corrupt: 42 of its {len(raw)} bytes are "
+        "not part of any message"
+    ]

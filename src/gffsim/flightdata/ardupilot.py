@@ -171,13 +171,16 @@ def _scan(path: str | os.PathLike[str], *, every_message: bool = False) -> _Log:
         raise InputError(f"{log.source}: not an ArduPilot DataFlash log (the file is empty)")
     wanted = None if every_message else [*_FIELDS, "PARM"]
     try:
-        with _quiet_stderr():  # pymavlink's indexer prints each bad byte it skips
+        with _quiet_stderr():  # pymavlink prints each bad byte it skips
             reader = reader_module.DFReader_binary(str(target), zero_time_base=False)
-        while True:
-            message = reader.recv_msg() if wanted is None else reader.recv_match(type=wanted)
-            if message is None:
-                break
-            _collect(log, message)
+            _check_complete(log.source, reader)  # on the index, before any message is parsed
+            while True:
+                message = reader.recv_msg() if wanted is None else reader.recv_match(type=wanted)
+                if message is None:
+                    break
+                _collect(log, message)
+    except InputError:
+        raise
     except Exception as error:  # a damaged file raises whatever the struct module raises
         raise InputError(
             f"{log.source}: not a readable ArduPilot DataFlash log ({type(error).__name__}: "
@@ -185,7 +188,6 @@ def _scan(path: str | os.PathLike[str], *, every_message: bool = False) -> _Log:
         ) from None
     if not log.times_s and not reader.params:
         raise InputError(f"{log.source}: not an ArduPilot DataFlash log (no messages found)")
-    _check_complete(log.source, reader)
     log.params = {str(k): float(v) for k, v in reader.params.items()}
     return log
 
@@ -198,6 +200,8 @@ def _check_complete(source: str, reader: Any) -> None:
         return  # another pymavlink layout: nothing to check against
     size = int(reader.data_len)
     parsed = sum(n * int(formats[i].len) for i, n in enumerate(counts) if n and i in formats)
+    if parsed == 0:
+        raise InputError(f"{source}: not an ArduPilot DataFlash log (no messages found)")
     if parsed > size:
         raise InputError(
             f"{source}: the DataFlash log is truncated: its last message is cut off at the "
