@@ -175,3 +175,18 @@ def test_a_dataflash_log_gives_the_estimates_of_the_csv(capsys, flight, csv_path
         assert log_value == pytest.approx(answers["converted"][name]["value"], abs=1e-9)
         csv = answers["csv"][name]
         assert abs(log_value - csv["value"]) < 1e-6 * csv["std_error_white"]
+
+
+def test_a_real_log_without_the_channels_names_the_message_that_would_carry_them(
+    capsys, validation_file
+):
+    """The shared ArduPilot log has no ARSP (and the PX4 one no alpha vane): one line each."""
+    pytest.importorskip("pymavlink")
+    log = validation_file("ardupilot/center_0003.bin")
+    code, _, err = run(capsys, log, "--estimate", "Cm0", "--thrust-N", "20")
+    assert code == 2 and err.count("\n") == 1
+    assert "no channel 'airspeed_mps' (it comes from ARSP.Airspeed)" in err
+    pytest.importorskip("pyulog")
+    ulog = validation_file("px4/sample_log_small.ulg")
+    code, _, err = run(capsys, ulog, "--estimate", "Cm0", "--thrust-N", "20")
+    assert code == 2 and "no channel 'alpha_rad' (it comes from airflow_aoa.aoa_rad)" in err

@@ -134,6 +134,19 @@ def check_estimate_names(names: Sequence[str]) -> None:
             raise _unknown(name)
 
 
+def _channel(data: FlightData, name: str) -> NDArray[np.float64]:
+    """A channel, or one line naming it and the log message that would carry it."""
+    if name in data:
+        return data.channel(name)
+    suffix = data.source.rsplit(".", 1)[-1].lower() if "." in data.source else ""
+    carriers: Any = {}
+    if suffix == "bin":
+        from gffsim.flightdata.ardupilot import DATAFLASH_CARRIERS as carriers
+    elif suffix == "ulg":
+        from gffsim.flightdata.px4 import ULOG_CARRIERS as carriers
+    return data.channel(name, carried_by=carriers.get(name))
+
+
 def _unknown(name: str) -> InputError:
     close = difflib.get_close_matches(name, ESTIMABLE, n=1)
     hint = f" (did you mean '{close[0]}'?)" if close else ""
@@ -372,7 +385,7 @@ class AircraftModel:
     ) -> _Manoeuvre:
         label = shown(data.source) + (f" (manoeuvre {k + 1})" if count > 1 else "")
         for name in self.outputs_channels:
-            data.channel(name)  # named when missing; gaps in an output are left out of the fit
+            _channel(data, name)  # named when missing; gaps in an output are left out of the fit
         starts = list(INITIAL_STATES)
         if altitude_m is None or "altitude_m" in data:
             starts.append("altitude_m")
@@ -389,8 +402,8 @@ class AircraftModel:
                     "thrust_N as a constant"
                 )
         # the inputs drive the model at every sample, the states start it at the first
-        for name, values in [(n, data.channel(n)) for n in driving] + [
-            (n, data.channel(n)[:1]) for n in starts
+        for name, values in [(n, _channel(data, n)) for n in driving] + [
+            (n, _channel(data, n)[:1]) for n in starts
         ]:
             bad = ~np.isfinite(values)
             if bad.any():
