@@ -25,9 +25,10 @@ trim. Here gffsim departs from mkmsswp, which runs Nelder-Mead on the RPF itself
 max u - min u is replaced by the p-norms of u's positive and negative parts, smooth in the
 phases, minimised with their gradient (BFGS) for p = 4, 16, 64, 256 in turn. On three inputs
 over 0.1-2 Hz in 20 s this reaches RPF 1.11-1.14 from the Schroeder start where Nelder-Mead
-stops at 1.26-1.29. Seeded random starts are tried after the Schroeder one (``starts``) and the
-lowest RPF is kept. An input whose harmonics are not all multiples of m is a complex envelope
-of period T / m turned by a carrier, so its RPF cannot go far below 1 (about 1.1 is typical);
+stops at 1.26-1.29. Random starts (from a fixed generator, so a design repeats) are tried
+after the Schroeder one (``starts``) and the lowest RPF is kept. An input whose harmonics are
+not all multiples of m is a complex envelope of period T / m turned by a carrier, so its RPF
+cannot go far below 1 (about 1.1 is typical);
 the input on the multiples of m is periodic in T / m and can reach 1 or less.
 
 **Limits.** :func:`fit_to_limits` flies the design from trim (:func:`gffsim.simulate.simulate`)
@@ -321,7 +322,7 @@ def _peak_cost(
 def _optimise_phases(
     k: NDArray[np.int64], duration_s: float, dt_s: float, starts: int
 ) -> NDArray[np.float64]:
-    """Phases of least relative peak factor: from Schroeder's (and seeded random starts), the
+    """Phases of least relative peak factor: from Schroeder's (and random starts), the
     p-norm stand-in minimised for p = 4 to 256 (L-BFGS), then the zero-crossing shift."""
     from scipy.optimize import minimize
 
@@ -377,8 +378,8 @@ def orthogonal_multisines(
         The largest |u_j| of each input (one value for all) [rad or the signal's unit].
     starts
         Starting points of the phase optimisation per input, 1 to :data:`MAX_STARTS`: the
-        Schroeder phases, then seeded random phases (reproducible); the best is kept. More
-        are slower and can get closer to RPF 1.
+        Schroeder phases, then random phases from a fixed generator (a design repeats); the
+        best is kept. More are slower and can get closer to RPF 1.
 
     Returns
     -------
