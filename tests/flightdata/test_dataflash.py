@@ -94,6 +94,8 @@ def test_pymavlink_finds_every_message_unit_and_parameter(run, mavlink, gff14):
     n = run.time_s.size
     for name in MESSAGES:
         assert len(messages[name]) == n, name
+    (text,) = messages["MSG"]
+    assert text["Message"].startswith("gffsim rehearsal of gff14: elevator 3-2-1-1")
     # the units pymavlink attaches from FMTU and UNIT
     att = reader.formats[reader.name_to_id["ATT"]]
     assert att.units[att.columns.index("Pitch")] == "deg"

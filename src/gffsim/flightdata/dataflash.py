@@ -9,7 +9,8 @@ its FMT message declares; FMTU, UNIT and MULT give the units (ArduPilot's AP_Log
 Messages written, one of each per sample (``TimeUS`` is the run's time in whole microseconds,
 uint64, so a time is exact whenever the sample interval is a whole number of microseconds):
 
-- FMT, UNIT, MULT, FMTU: the formats and units.
+- FMT, UNIT, MULT, FMTU: the formats and units; MSG: "gffsim rehearsal of <aircraft>: <inputs>"
+  (64 characters at most).
 - PARM: the model file's main values (``GFF_MASS_KG``, ``GFF_CMQ``, ...), SERVO2_FUNCTION = 19
   (elevator) with SERVO2_MIN/TRIM/MAX/REVERSED from ``[calibration.elevator]``, SERVO3_FUNCTION
   = 70 (throttle), and any parameters the caller adds. Values as float64 ('d').
@@ -153,6 +154,7 @@ _FORMATS = (
     ),
     _Format(140, "AETR", "Qddddd", "TimeUS,Ail,Elev,Thr,Rudd,Flap", "s-----", "F-----"),
     _Format(141, "GFFS", "Qdd", "TimeUS,Thr,Dist", "sNm", "F00"),
+    _Format(142, "MSG", "QZ", "TimeUS,Message", "s-", "F-"),
 )
 _BY_NAME = {f.name: f for f in _FORMATS}
 # ArduPilot's unit and multiplier letters (AP_Logger LogStructure.h), plus N for newtons
@@ -402,7 +404,8 @@ def write_dataflash(
     ]
     body = _interleave(data)
     start = int(stamp[0])
-    head = _head(start, params)
+    what = getattr(result, "maneuver", "none") if result is not None else "flight data"
+    head = _head(start, params, f"gffsim rehearsal of {plane.name}: {what}")
     with atomic_path(target) as staged, open(staged, "wb") as stream:
         stream.write(head)
         stream.write(body)
@@ -422,8 +425,9 @@ def _aircraft_of(aircraft: Aircraft | str | None, result: Any) -> Aircraft:
     return aircraft
 
 
-def _head(start_us: int, params: Mapping[str, float]) -> bytes:
-    """FMT of every message, then UNIT, MULT, FMTU and PARM, stamped at the first sample."""
+def _head(start_us: int, params: Mapping[str, float], text: str) -> bytes:
+    """FMT of every message, then UNIT, MULT, FMTU, PARM and a MSG saying what the log is,
+    stamped at the first sample."""
     formats = (_FMT, *_FORMATS)
     described = [f.fmt_record() for f in formats]
     fmt = _FMT.records(
@@ -459,7 +463,10 @@ def _head(start_us: int, params: Mapping[str, float]) -> bytes:
             "Value": list(params.values()),
         },
     )
-    return b"".join(a.tobytes() for a in (fmt, unit, mult, fmtu, parm))
+    message = _BY_NAME["MSG"].records(
+        1, {"TimeUS": start_us, "Message": text.encode("ascii", "replace")[:64]}
+    )
+    return b"".join(a.tobytes() for a in (fmt, unit, mult, fmtu, parm, message))
 
 
 def _interleave(records: list[NDArray[Any]]) -> bytes:
