@@ -244,3 +244,13 @@ def test_the_calibration_channel_overrides_servo_function_and_a_missing_table_is
     bare = gff14.replace(elevator_calibration=None)
     with pytest.raises(InputError, match=r"no \[calibration.elevator\] table"):
         _channels(log, aircraft=bare, thrust_N=None, strict=True)
+
+
+def test_a_servo_output_without_pulses_is_left_out_not_read_as_full_throw():
+    # ArduPilot logs 0 us while the output is off (before arming): not -25 deg
+    log = _log_with_servos({"SERVO2_FUNCTION": 19.0}, {"C2": [0, 1500, 1700]})
+    found = _channels(log, aircraft=load_aircraft("gff14"), thrust_N=None, strict=True)
+    t, elevator = found.series["elevator_rad"]
+    np.testing.assert_array_equal(t, [1.1, 1.2])
+    np.testing.assert_allclose(np.degrees(elevator), [0.0, 12.5])
+    assert any("no servo pulse" in note for note in found.notes)

@@ -82,6 +82,7 @@ SERVO_FUNCTIONS_ELEVONS = (77, 78)  # elevon left, elevon right
 # ArduPilot's defaults of SERVOn_MIN/TRIM/MAX [us] and SERVOn_REVERSED
 _SERVO_DEFAULTS = (1100.0, 1500.0, 1900.0, 0.0)
 _KELVIN = 273.15
+_NO_PULSE_US = 500.0  # a pulse width below this is no pulse (every servo protocol is above)
 SEA_LEVEL_DENSITY_KGPM3 = SEA_LEVEL_PRESSURE_PA / (GAS_CONSTANT_JPKGK * SEA_LEVEL_TEMPERATURE_K)
 
 # gffsim channel -> the log messages that would carry it, first choice first
@@ -461,6 +462,13 @@ def _channels(
     elevator = _elevator_pwm(log, calibration)
     if elevator is not None:
         (t, pwm), origin = elevator
+        silent = pwm < _NO_PULSE_US  # ArduPilot logs 0 while an output sends no pulse
+        if silent.any():
+            out.notes.append(
+                f"elevator: {int(silent.sum())} samples of {origin} carry no servo pulse "
+                f"(below {_NO_PULSE_US:g} us) and are left out"
+            )
+            t, pwm = t[~silent], pwm[~silent]
         if calibration is not None:
             out.add(
                 "elevator_rad",
