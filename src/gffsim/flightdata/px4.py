@@ -244,6 +244,11 @@ def _channels(
         instance, index = int(match.group(1) or 0), int(match.group(2))
         pwm = log.field("actuator_outputs", f"output[{index}]", instance)
         if pwm is not None:
+            pulse = pwm[1] >= 500.0  # 0 while the output sends no pulse: left out
+            if not pulse.all():
+                notes.append(f"elevator: {int((~pulse).sum())} samples of {channel} carry no pulse")
+            pwm = (pwm[0][pulse], pwm[1][pulse])
+        if pwm is not None and pwm[0].size:
             series["elevator_rad"] = (pwm[0], calibration.deflection(pwm[1]))
             origins["elevator_rad"] = f"{channel}, [calibration.elevator]"
     if "elevator_rad" not in series:
