@@ -187,7 +187,7 @@ def design_input(
     plot_path: str | None,
     as_json: bool,
 ) -> None:
-    """Design an elevator input and predict the standard errors of its flight.
+    """Design an elevator input (multisine, 3-2-1-1, doublet) and predict its standard errors.
 
     Writes FILE.csv with the header time_s,elevator_rad (increments over trim), which
     gffsim simulate --maneuver file:FILE.csv flies. The amplitude is flown from trim first and

@@ -182,7 +182,9 @@ def transfer_function(
     plot_path: str | None,
     as_json: bool,
 ) -> None:
-    """Fit the transfer function output/input of flight data DATA over a band.
+    """Transfer-function fit in the frequency domain (wn, zeta of the short period).
+
+    Fits the transfer function output/input of flight data DATA over a band.
 
     DATA is a simulate CSV (its *_meas_* sensor columns used where present), a CSV with --map,
     Parquet, an ArduPilot .bin or a PX4 .ulg. Both channels lose the line through their end
