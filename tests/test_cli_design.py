@@ -110,3 +110,28 @@ def test_bad_input_is_one_line(capsys, tmp_path, args, words) -> None:
     assert code == 2
     assert words in err and len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def test_compare_prints_the_three_designs(capsys, tmp_path) -> None:
+    """--compare: each design's entry is what that --type alone predicts (same numbers)."""
+    code, out, err = run(
+        capsys, "design-input", "--type", "doublet", "--duration", "8", "--amplitude-deg", "0.5",
+        "--out", str(tmp_path / "d.csv"), "--compare", "--json",
+    )  # fmt: skip
+    assert code == 0, err
+    both = json.loads(out)
+    assert set(both["compare"]) == {"multisine", "3211", "doublet"}
+    code, out, err = run(
+        capsys, "design-input", "--type", "3211", "--duration", "8", "--amplitude-deg", "0.5",
+        "--out", str(tmp_path / "e.csv"), "--json",
+    )  # fmt: skip
+    alone = json.loads(out)
+    assert (
+        both["compare"]["3211"]["predicted_standard_errors"] == alone["predicted_standard_errors"]
+    )
+    assert both["compare"]["doublet"]["amplitude_deg"] == both["amplitude_deg"]
+    code, out, _ = run(
+        capsys, "design-input", "--type", "doublet", "--duration", "8", "--amplitude-deg", "0.5",
+        "--out", str(tmp_path / "f.csv"), "--compare",
+    )  # fmt: skip
+    assert code == 0 and "compared" in out and "multisine" in out

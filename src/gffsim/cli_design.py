@@ -10,6 +10,7 @@ Importing this module loads neither scipy, numba nor matplotlib.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -44,6 +45,116 @@ def _rows(kind: str, shape: Any, amplitude: float, duration_s: float, rate_hz: f
     values = np.array((0.0, *shape.levels)) * amplitude / max(abs(v) for v in shape.levels)
     keep = times <= duration_s
     return times[keep], values[keep]
+
+
+@dataclass(frozen=True)
+class _Settings:
+    aircraft_label: str
+    duration_s: float
+    amplitude_rad: float
+    band_hz: tuple[float, float]
+    n_inputs: int
+    start_s: float
+    rate_hz: float
+    nz_limits_g: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class _Designed:
+    summary: dict[str, Any]
+    lines: list[str]
+    time_s: Any
+    elevator_rad: Any
+    mode: Any
+
+
+def _design(kind: str, model: Any, start: Any, settings: _Settings) -> _Designed:
+    """One design: its shape, its amplitude after the limits, its predicted standard errors."""
+    from gffsim.identification import input_design as design
+    from gffsim.inputs import Sampled
+
+    mode = design.short_period_mode(model, start)
+    duration_s = settings.duration_s
+    described: dict[str, Any] = {"type": kind}
+    lines: list[str] = []
+    if kind == "multisine":
+        rate_hz = settings.rate_hz
+        if abs(round(duration_s * rate_hz) - duration_s * rate_hz) > 1e-6:
+            raise InputError(
+                f"--duration {duration_s:g} s is not a whole number of samples at --rate "
+                f"{rate_hz:g} Hz"
+            )
+        shape: Any = design.orthogonal_multisines(
+            settings.n_inputs, duration_s, 1.0 / rate_hz, settings.band_hz
+        )
+        described["inputs"] = [
+            {
+                "harmonics": [int(k) for k in shape.harmonics[j]],
+                "frequencies_hz": [float(f) for f in shape.frequencies_hz[j]],
+                "phases_rad": [float(p) for p in shape.phases_rad[j]],
+                "relative_peak_factor": float(shape.relative_peak_factors[j]),
+            }
+            for j in range(settings.n_inputs)
+        ]
+        rpfs = ", ".join(f"{d['relative_peak_factor']:.3f}" for d in described["inputs"])
+        lines.append(
+            f"{shape.harmonics[0].size} harmonics on the elevator; relative peak factors {rpfs}"
+        )
+    else:
+        if not math.isfinite(mode.wn_radps) or mode.wn_radps <= 0:
+            raise InputError(
+                f"{shown(settings.aircraft_label)} has no short-period frequency at this trim "
+                f"to size a {kind}"
+            )
+        shape = design.square_wave_input(kind, 1.0, mode.wn_radps, start_s=settings.start_s)
+        width = shape.parts[0].width_s
+        described["width_s"] = float(width)
+        described["rule"] = (
+            f"the input's energy peak on the short period: width {design.PEAK_WIDTH_DOUBLET:.3f}/wn"
+            if kind == "doublet"
+            else f"the 3-2-1-1's mid-band energy peak on the short period: width "
+            f"{design.PEAK_WIDTH_3211:.3f}/wn"
+        )
+        end = settings.start_s + width * (2 if kind == "doublet" else 7)
+        if end > duration_s:
+            raise InputError(
+                f"the {kind} ends at {end:.3g} s, after --duration {duration_s:g} s; lengthen it"
+            )
+        lines.append(f"pulse width {width:.3g} s ({described['rule']})")
+    t0, u0 = _rows(kind, shape, 1.0, duration_s, settings.rate_hz)
+    limited = design.fit_to_limits(
+        model,
+        start,
+        Sampled(t0, u0, "zoh"),
+        settings.amplitude_rad,
+        duration_s,
+        nz_limits_g=settings.nz_limits_g,
+    )
+    u = u0 * limited.amplitude_rad
+    prediction = design.predicted_standard_errors(model, start, Sampled(t0, u, "zoh"), duration_s)
+    scale_text = (
+        "as asked"
+        if limited.limiting == "none"
+        else f"cut to {100 * limited.scale:.0f} % by the {limited.limiting} limit"
+    )
+    lines.append(
+        f"amplitude {math.degrees(limited.amplitude_rad):.3g} deg ({scale_text}); alpha "
+        f"{math.degrees(limited.alpha_range_rad[0]):.3g} to "
+        f"{math.degrees(limited.alpha_range_rad[1]):.3g} deg, n_z {limited.nz_range_g[0]:.3g} "
+        f"to {limited.nz_range_g[1]:.3g} g"
+    )
+    summary = {
+        "design": described,
+        "amplitude_deg": math.degrees(limited.amplitude_rad),
+        "scale": limited.scale,
+        "limited_by": limited.limiting,
+        "alpha_range_deg": [math.degrees(a) for a in limited.alpha_range_rad],
+        "nz_range_g": list(limited.nz_range_g),
+        "predicted_standard_errors": prediction.summary(),
+        "outputs": list(prediction.outputs),
+        "noise_std": [float(v) for v in prediction.noise_std],
+    }
+    return _Designed(summary, lines, t0, u, mode)
 
 
 def _write_csv(path: Path, t: NDArray[np.float64], u: NDArray[np.float64]) -> None:
@@ -169,6 +280,12 @@ def _plot(path: Path, t: Any, u: Any, title: str) -> None:
 )
 @click.option("--out", "out_path", required=True, metavar="FILE.csv", help="The input CSV.")
 @click.option("--plot", "plot_path", metavar="FILE.png", help="A plot of the input.")
+@click.option(
+    "--compare",
+    is_flag=True,
+    help="Also design the other two types with the same options and print their predicted "
+    "standard errors beside this one's (the file is still this --type).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print the design as JSON.")
 def design_input(
     kind: str,
@@ -185,6 +302,7 @@ def design_input(
     altitude_m: float,
     out_path: str,
     plot_path: str | None,
+    compare: bool,
     as_json: bool,
 ) -> None:
     """Design an elevator input (multisine, 3-2-1-1, doublet) and predict its standard errors.
@@ -211,78 +329,43 @@ def design_input(
     assert out is not None  # required
 
     from gffsim.cli import load_aircraft
-    from gffsim.identification import input_design as design
-    from gffsim.inputs import Sampled
     from gffsim.trim import trim
 
     model = load_aircraft(aircraft)
     start = trim(model, airspeed_mps, altitude_m)
-    mode = design.short_period_mode(model, start)
-    amplitude = math.radians(amplitude_deg)
-    described: dict[str, Any] = {"type": kind}
-    if kind == "multisine":
-        dt_s = 1.0 / rate_hz
-        if abs(round(duration_s * rate_hz) - duration_s * rate_hz) > 1e-6:
-            raise InputError(
-                f"--duration {duration_s:g} s is not a whole number of samples at --rate "
-                f"{rate_hz:g} Hz"
-            )
-        shape: Any = design.orthogonal_multisines(n_inputs, duration_s, dt_s, (low, high))
-        described["inputs"] = [
-            {
-                "harmonics": [int(k) for k in shape.harmonics[j]],
-                "frequencies_hz": [float(f) for f in shape.frequencies_hz[j]],
-                "phases_rad": [float(p) for p in shape.phases_rad[j]],
-                "relative_peak_factor": float(shape.relative_peak_factors[j]),
-            }
-            for j in range(n_inputs)
-        ]
-        t0, u0 = _rows(kind, shape, 1.0, duration_s, rate_hz)
-        unit: Any = Sampled(t0, u0, "zoh")
-    else:
-        if not math.isfinite(mode.wn_radps) or mode.wn_radps <= 0:
-            raise InputError(
-                f"{shown(aircraft)} has no short-period frequency at this trim to size a {kind}"
-            )
-        shape = design.square_wave_input(kind, 1.0, mode.wn_radps, start_s=start_s)
-        width = shape.parts[0].width_s
-        described["width_s"] = float(width)
-        described["rule"] = (
-            f"the input's energy peak on the short period: width {design.PEAK_WIDTH_DOUBLET:.3f}/wn"
-            if kind == "doublet"
-            else f"the 3-2-1-1's mid-band energy peak on the short period: width "
-            f"{design.PEAK_WIDTH_3211:.3f}/wn"
-        )
-        end = start_s + width * (2 if kind == "doublet" else 7)
-        if end > duration_s:
-            raise InputError(
-                f"the {kind} ends at {end:.3g} s, after --duration {duration_s:g} s; lengthen it"
-            )
-        t0, u0 = _rows(kind, shape, 1.0, duration_s, rate_hz)
-        unit = Sampled(t0, u0, "zoh")
-    limited = design.fit_to_limits(
-        model, start, unit, amplitude, duration_s, nz_limits_g=(nz_min, nz_max)
+    settings = _Settings(
+        aircraft_label=aircraft,
+        duration_s=duration_s,
+        amplitude_rad=math.radians(amplitude_deg),
+        band_hz=(low, high),
+        n_inputs=n_inputs,
+        start_s=start_s,
+        rate_hz=rate_hz,
+        nz_limits_g=(nz_min, nz_max),
     )
-    t, u = t0, u0 * limited.amplitude_rad
-    elevator = Sampled(t, u, "zoh")
-    prediction = design.predicted_standard_errors(model, start, elevator, duration_s)
-
+    chosen = _design(kind, model, start, settings)
+    others = {}
+    if compare:
+        for other in ("multisine", "3211", "doublet"):
+            if other != kind:
+                others[other] = _design(other, model, start, settings)
     summary: dict[str, Any] = {
-        "design": described,
+        **chosen.summary,
         "aircraft": model.name,
         "trim": {"airspeed_mps": airspeed_mps, "altitude_m": altitude_m},
-        "short_period": {"wn_radps": float(mode.wn_radps), "zeta": float(mode.zeta)},
-        "amplitude_deg": math.degrees(limited.amplitude_rad),
+        "short_period": {"wn_radps": float(chosen.mode.wn_radps), "zeta": float(chosen.mode.zeta)},
         "requested_amplitude_deg": amplitude_deg,
-        "scale": limited.scale,
-        "limited_by": limited.limiting,
-        "alpha_range_deg": [math.degrees(a) for a in limited.alpha_range_rad],
-        "nz_range_g": list(limited.nz_range_g),
-        "predicted_standard_errors": prediction.summary(),
-        "outputs": list(prediction.outputs),
-        "noise_std": [float(v) for v in prediction.noise_std],
         "out": shown(str(out)),
     }
+    if compare:
+        summary["compare"] = {
+            name: {
+                key: entry.summary[key]
+                for key in ("design", "amplitude_deg", "limited_by", "predicted_standard_errors")
+            }
+            for name, entry in {kind: chosen, **others}.items()
+        }
+    t, u = chosen.time_s, chosen.elevator_rad
     with plan.writing() as staged:
         _write_csv(staged(out), t, u)
         if figure is not None:
@@ -290,32 +373,37 @@ def design_input(
     if as_json:
         click.echo(json_text(summary, what="design-input --json"))
         return
+    mode = chosen.mode
     click.echo(
         f"{kind} for {model.name} at {airspeed_mps:g} m/s, {altitude_m:g} m; short period "
         f"wn {mode.wn_radps:.3g} rad/s, zeta {mode.zeta:.3g}"
     )
-    if kind == "multisine":
-        rpfs = ", ".join(f"{d['relative_peak_factor']:.3f}" for d in described["inputs"])
-        click.echo(
-            f"  {shape.harmonics[0].size} harmonics on the elevator; relative peak factors {rpfs}"
-        )
-    else:
-        click.echo(f"  pulse width {described['width_s']:.3g} s ({described['rule']})")
-    scale_text = (
-        "as asked"
-        if limited.limiting == "none"
-        else f"cut to {100 * limited.scale:.0f} % by the {limited.limiting} limit"
-    )
-    click.echo(
-        f"  amplitude {math.degrees(limited.amplitude_rad):.3g} deg ({scale_text}); alpha "
-        f"{math.degrees(limited.alpha_range_rad[0]):.3g} to "
-        f"{math.degrees(limited.alpha_range_rad[1]):.3g} deg, n_z {limited.nz_range_g[0]:.3g} "
-        f"to {limited.nz_range_g[1]:.3g} g"
-    )
-    click.echo(f"  predicted standard errors (outputs {', '.join(prediction.outputs)}):")
-    for name, entry in prediction.summary().items():
+    for line in chosen.lines:
+        click.echo(f"  {line}")
+    prediction = chosen.summary["predicted_standard_errors"]
+    click.echo(f"  predicted standard errors (outputs {', '.join(chosen.summary['outputs'])}):")
+    for name, entry in prediction.items():
         click.echo(
             f"    {name:<20} {entry['value']:>11.5g} +- {entry['std_error']:.3g} "
             f"({100 * entry['relative']:.2g} %)"
         )
+    if compare:
+        designs = {kind: chosen, **others}
+        click.echo(
+            "compared (predicted standard error, in % of the value; amplitude after limits):"
+        )
+        click.echo(
+            "    "
+            + f"{'':<20}"
+            + "".join(
+                f"{n + ' ' + format(d.summary['amplitude_deg'], '.2g') + ' deg':>22}"
+                for n, d in designs.items()
+            )
+        )
+        for name in prediction:
+            cells = "".join(
+                f"{100 * d.summary['predicted_standard_errors'][name]['relative']:>21.2g}%"
+                for d in designs.values()
+            )
+            click.echo(f"    {name:<20}{cells}")
     click.echo(f"wrote {shown(str(out))}" + (f" and {shown(str(figure))}" if figure else ""))
