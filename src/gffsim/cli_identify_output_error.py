@@ -272,9 +272,9 @@ def output_error(
     plot_path: str | None,
     as_json: bool,
 ) -> None:
-    """Estimate the aircraft's coefficients from flight data DATA by output-error.
+    """Output-error maximum likelihood on the equations of motion; --update-aircraft.
 
-    DATA is a simulate CSV (its *_meas_* sensor columns used where present), a CSV with
+    Estimates the aircraft's coefficients from the flight data DATA. DATA is a simulate CSV (its *_meas_* sensor columns used where present), a CSV with
     --map, Parquet, an ArduPilot .bin or a PX4 .ulg. The model is gffsim's own nonlinear
     equations of motion driven by the measured elevator and thrust (or throttle); the
     coefficients not named by --estimate are held at the model file's values. Standard errors
