@@ -411,14 +411,21 @@ def orthogonal_multisines(
     if not np.all(np.isfinite(a) & (a > 0)):
         raise InputError("every amplitude must be a positive number")
     # mkmsswp: clip to [2/T, Nyquist], widen to whole harmonics (f_min down, f_max up)
+    asked = f"{low:g}-{high:g} Hz"
     low, high = max(low, 2.0 / duration_s), min(high, 0.5 / dt_s)
+    if low >= high:
+        raise InputError(
+            f"the band {asked} is outside what a {duration_s:g} s record sampled at "
+            f"{1 / dt_s:g} Hz holds ({2 / duration_s:g} Hz, two cycles, to the Nyquist "
+            f"frequency {0.5 / dt_s:g} Hz); lengthen the record or move the band"
+        )
     first = max(2, math.floor(low * duration_s + 1e-9))
     last = min(math.ceil(high * duration_s - 1e-9), (n - 1) // 2)
     harmonics = np.arange(first, last + 1)
     if harmonics.size < 2 * n_inputs:
         raise InputError(
-            f"the band {low:g}-{high:g} Hz holds {harmonics.size} harmonics of 1/T = "
-            f"{1 / duration_s:g} Hz, fewer than 2 per input; widen the band or lengthen T"
+            f"the band {asked} holds {harmonics.size} harmonics of 1/T = "
+            f"{1 / duration_s:g} Hz, fewer than 2 per input; widen the band or lengthen the record"
         )
     t = np.arange(n, dtype=np.float64) * dt_s
     ks, phases, signals, rpfs = [], [], [], []
