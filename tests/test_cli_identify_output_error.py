@@ -190,3 +190,17 @@ def test_a_real_log_without_the_channels_names_the_message_that_would_carry_them
     ulog = validation_file("px4/sample_log_small.ulg")
     code, _, err = run(capsys, ulog, "--estimate", "Cm0", "--thrust-N", "20")
     assert code == 2 and "no channel 'alpha_rad' (it comes from airflow_aoa.aoa_rad)" in err
+
+
+def test_two_windows_are_two_manoeuvres_each_from_its_own_start(capsys, csv_path):
+    args = [csv_path, "--estimate", "Cm0,Cm_q_per_rad", "--estimate-initial-state", "--json"]
+    code, out, err = run(capsys, *args, "--window", "0:4", "--window", "5:10")
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["data"]["samples"] == 201 + 251  # 50 Hz, both ends kept
+    assert summary["data"]["windows_s"] == [[0.0, 4.0], [5.0, 10.0]]
+    assert {"initial_alpha_rad[1]", "initial_alpha_rad[2]"} <= set(summary["parameters"])
+    code, _, err = run(capsys, *args, "--window", "4:1")
+    assert code == 2 and "ends before it starts" in err
+    code, _, err = run(capsys, *args, "--window", "0:4", "--from", "1")
+    assert code == 2 and "give one of them" in err

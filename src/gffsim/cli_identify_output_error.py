@@ -62,6 +62,17 @@ def _split_to(values: tuple[str, ...]) -> tuple[float | None, str | None]:
     return end_s, model_file
 
 
+def _window(text: str) -> tuple[float, float]:
+    """``--window START:END`` as two finite times, START before END [s]."""
+    start, colon, end = text.partition(":")
+    first, last = _number(start), _number(end)
+    if not colon or first is None or last is None or not math.isfinite(first + last):
+        raise InputError(f"--window {shown(text)}: give START:END in seconds, e.g. 12.5:30")
+    if last <= first:
+        raise InputError(f"--window {shown(text)}: ends before it starts")
+    return first, last
+
+
 def _number(text: str) -> float | None:
     try:
         return float(text)
@@ -113,6 +124,7 @@ def _summary(fit: AircraftIdentification, files: dict[str, str]) -> dict[str, An
             "start_s": float(first.time_s[0]),
             "end_s": float(last.time_s[-1]),
             "samples": int(model.measured.shape[0]),
+            "windows_s": [[float(d.time_s[0]), float(d.time_s[-1])] for d in model.data],
             "rate_hz": 1.0 / model.dt_s,
         },
         "files": files,
@@ -185,6 +197,14 @@ def _echo(summary: dict[str, Any]) -> None:
     type=FiniteFloat(),
     metavar="S",
     help="Start of the time window [s, on the data's clock].",
+)
+@click.option(
+    "--window",
+    "windows",
+    multiple=True,
+    metavar="START:END",
+    help="A manoeuvre's time window [s, on the data's clock]; repeat to fit several "
+    "manoeuvres together, each from its own start (not with --from/--to S).",
 )
 @click.option(
     "--to",
@@ -260,6 +280,7 @@ def output_error(
     outputs: str,
     inputs: str,
     start_s: float | None,
+    windows: tuple[str, ...],
     to_values: tuple[str, ...],
     thrust_N: float | None,
     estimate_initial_state: bool,
@@ -274,14 +295,18 @@ def output_error(
 ) -> None:
     """Output-error maximum likelihood on the equations of motion; --update-aircraft.
 
-    Estimates the aircraft's coefficients from the flight data DATA. DATA is a simulate CSV (its *_meas_* sensor columns used where present), a CSV with
-    --map, Parquet, an ArduPilot .bin or a PX4 .ulg. The model is gffsim's own nonlinear
-    equations of motion driven by the measured elevator and thrust (or throttle); the
-    coefficients not named by --estimate are held at the model file's values. Standard errors
-    are corrected for colored residuals (SIDPAC m_colores) and also given for white ones
-    (Cramer-Rao). A fit that does not converge exits 1 with the reason and writes no file.
+    Estimates the aircraft's coefficients from the flight data DATA: a simulate CSV (its
+    *_meas_* sensor columns used where present), a CSV with --map, Parquet, an ArduPilot .bin
+    or a PX4 .ulg. The model is gffsim's own nonlinear equations of motion driven by the
+    measured elevator and thrust (or throttle); the coefficients not named by --estimate are
+    held at the model file's values. Standard errors are corrected for colored residuals
+    (SIDPAC m_colores) and also given for white ones (Cramer-Rao). A fit that does not
+    converge exits 1 with the reason and writes no file.
     """
     end_s, model_file = _split_to(to_values)
+    spans = [_window(text) for text in windows]
+    if spans and (start_s is not None or end_s is not None):
+        raise InputError("--window and --from/--to S both cut the data: give one of them")
     if (update_name is None) != (model_file is None):
         raise InputError("--update-aircraft and --to NEW.toml go together")
     if new_name is not None and model_file is None:
@@ -339,10 +364,11 @@ def output_error(
     from gffsim.identification.aircraft_model import identify_aircraft
     from gffsim.identification.output_error import ModelDivergedError
 
+    pieces = [flight.window(a, b) for a, b in spans] if spans else [flight]
     try:
         fit = identify_aircraft(
             base,
-            flight,
+            pieces,
             names,
             outputs=output_names,
             inputs=tuple(inputs.split(",")),
