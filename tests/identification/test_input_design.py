@@ -88,22 +88,35 @@ def test_three_multisines_are_orthogonal_and_share_the_band(three: design.Multis
 
 
 def test_peak_factors(three: design.Multisine) -> None:
-    """Measured RPF of 3 inputs over 0.1-2 Hz in 20 s (each of 13 harmonics).
-
-    The input on the multiples of 3 reaches 1.0; the other two are complex envelopes of period
-    T/3 turned by a carrier and stay near 1.12 (1.109 was the best of 30 starts): above the 1.1
-    asked for. Both are below Schroeder's phases, where the optimisation starts.
-    """
+    """3 inputs over 0.1-2 Hz in 20 s (13 harmonics each): RPF <= 1.1 (the evidence asked for),
+    below the Schroeder phases the optimisation starts from, and recomputed from the signals."""
     rpf = three.relative_peak_factors
-    assert rpf[1] <= 1.0
-    assert np.all(rpf <= 1.13)
+    assert np.all(rpf <= 1.1)
+    assert rpf[1] <= 1.0  # the input on the multiples of 3, periodic in T/3
     for j, k in enumerate(three.harmonics):
         t = three.time_s
         schroeder = design._schroeder_phases(k, 20.0)
         start = np.cos(2 * np.pi * np.outer(t, k / 20.0) + schroeder).sum(axis=1)
-        assert rpf[j] < design.relative_peak_factor(start)
+        assert rpf[j] < design.relative_peak_factor(start) - 0.05
         ours = design.relative_peak_factor(three.signals[:, j])
         assert ours == pytest.approx(rpf[j], rel=1e-12)
+
+
+def test_peak_cost_gradient_is_its_derivative() -> None:
+    """The gradient of the p-norm stand-in against scipy's finite differences."""
+    from scipy.optimize import check_grad
+
+    k = np.arange(2, 41, 3)
+    t = np.arange(1000) * 0.02
+    waves = np.exp(2j * np.pi * np.outer(t, k / 20.0))
+    phi = np.random.default_rng(0).uniform(-3, 3, k.size)
+    for power in (4.0, 32.0):
+        error = check_grad(
+            lambda p, q=power: design._peak_cost(p, waves, q)[0],
+            lambda p, q=power: design._peak_cost(p, waves, q)[1],
+            phi,
+        )
+        assert error < 1e-5 * np.linalg.norm(design._peak_cost(phi, waves, power)[1])
 
 
 def test_one_multisine_over_the_band() -> None:

@@ -21,15 +21,21 @@ Each input starts from Schroeder phases, phi_k = phi_(k-1) - 2 pi (f_k - f_(k-1)
 with flat power P_k = 1 / M, then its relative peak factor RPF = (max u - min u) / (2 sqrt(2)
 rms(u)) (1 for a single sinusoid) is minimised over the phases, and the signal is shifted in
 time to start at an upward zero crossing (every phase moves by omega_k tau), so it starts from
-trim. Here gffsim departs from mkmsswp, which runs Nelder-Mead on the RPF itself: the peak
-max u - min u is replaced by the p-norms of u's positive and negative parts, smooth in the
-phases, minimised with their gradient (BFGS) for p = 4, 16, 64, 256 in turn. On three inputs
-over 0.1-2 Hz in 20 s this reaches RPF 1.11-1.14 from the Schroeder start where Nelder-Mead
-stops at 1.26-1.29. Random starts (from a fixed generator, so a design repeats) are tried
-after the Schroeder one (``starts``) and the lowest RPF is kept. An input whose harmonics are
-not all multiples of m is a complex envelope of period T / m turned by a carrier, so its RPF
-cannot go far below 1 (about 1.1 is typical);
-the input on the multiples of m is periodic in T / m and can reach 1 or less.
+trim. Here gffsim departs from mkmsswp, which runs Nelder-Mead on the RPF itself from the
+Schroeder phases. The peak max u - min u is replaced by the p-norms of u's positive and
+negative parts, smooth in the phases, and minimised with their gradient (BFGS):
+
+1. a broad search from the Schroeder phases and ``starts`` - 1 random ones (from a fixed
+   generator, so a design repeats), p = 4 then 32, on a grid of 16 points per period of the
+   highest harmonic;
+2. the :data:`REFINED` best refined on the record's grid, p = 128, 512 then 2048 (the p-norm
+   of N samples overestimates the peak by up to N^(1/p)), and the lowest RPF kept.
+
+On three inputs over 0.1-2 Hz in 20 s (13 harmonics each) this gives RPF 1.093, 0.966 and
+1.095 in under 2 s; Nelder-Mead from the Schroeder phases stops at 1.26-1.29. An input whose
+harmonics are not all multiples of m is a complex envelope of period T / m turned by a
+carrier, and it does not go much below 1.09; the input on the multiples of m is periodic in
+T / m and reaches 1 or less.
 
 **Limits.** :func:`fit_to_limits` flies the design from trim (:func:`gffsim.simulate.simulate`)
 and scales its amplitude down until alpha stays within the aircraft's aerodynamic range and the
@@ -88,8 +94,11 @@ DESIGN_TYPES = ("multisine", "3211", "doublet")
 PEAK_WIDTH_DOUBLET = 2.3311223704144226  # 2 x, tan x = 2 x: the doublet's energy peak, omega w
 PEAK_WIDTH_3211 = 1.5207467894731224  # omega w of the 3-2-1-1's mid-band energy maximum
 TARGET_RPF = 1.01  # mkmsswp stops its rounds here
-DEFAULT_STARTS = 4  # starting points of the phase optimisation per input
-MAX_STARTS = 50
+DEFAULT_STARTS = 32  # starting points of the phase search per input
+MAX_STARTS = 500
+REFINED = 4  # the best starts refined
+SEARCH_POWERS = (4.0, 32.0)  # p of the broad search
+REFINE_POWERS = (128.0, 512.0, 2048.0)  # p of the refinement
 MAX_LIMIT_FLIGHTS = 8  # flights of fit_to_limits
 DEFAULT_NZ_LIMITS_G = (0.0, 2.0)  # n_z within 1 +- 1 g of level flight
 DEFAULT_PARAMETERS = (
@@ -302,52 +311,74 @@ def _zero_crossing_shift(
 
 
 def _peak_cost(
-    phi: NDArray[np.float64], basis: NDArray[np.float64], power: float
+    phi: NDArray[np.float64], waves: NDArray[np.complex128], power: float
 ) -> tuple[float, NDArray[np.float64]]:
     """A smooth stand-in for max u - min u: log of the p-norms of u's positive and negative
-    parts (each tends to the peak as p grows), and its gradient in the phases."""
-    angle = basis + phi
-    u = np.cos(angle).sum(axis=1)
-    slope = -np.sin(angle)  # du/dphi_k
-    value, gradient = 0.0, np.zeros(phi.size)
+    parts (each tends to the peak as p grows), and its gradient in the phases.
+
+    ``waves`` holds exp(j omega_k t_n), shape (N, M): u = Re(waves @ exp(j phi)) and
+    du_n/dphi_k = -Im(waves_nk exp(j phi_k)), so a call is two complex matrix products.
+    """
+    rotation = np.exp(1j * phi)
+    u = (waves @ rotation).real
+    value, weights = 0.0, np.zeros(u.size)
     for sign in (1.0, -1.0):
         part = np.maximum(sign * u, 0.0)
         peak = float(part.max())
         ratio = (part / peak) ** power
         value += math.log(peak) + math.log(float(ratio.mean())) / power
-        gradient += (sign * ratio / np.where(part > 0, part, 1.0)) @ slope / float(ratio.sum())
-    return value, gradient
+        weights += sign * ratio / np.where(part > 0, part, 1.0) / float(ratio.sum())
+    gradient = -((weights @ waves) * rotation).imag
+    return value, np.asarray(gradient)
+
+
+def _minimised(
+    phi: NDArray[np.float64],
+    waves: NDArray[np.complex128],
+    powers: tuple[float, ...],
+    iterations: int,
+) -> NDArray[np.float64]:
+    """The p-norm stand-in minimised for each p in turn (BFGS with its gradient)."""
+    from scipy.optimize import minimize
+
+    for power in powers:
+        found = minimize(
+            _peak_cost,
+            phi,
+            args=(waves, power),
+            jac=True,
+            method="BFGS",
+            options={"maxiter": iterations},
+        )
+        phi = np.asarray(found.x)
+    return phi
 
 
 def _optimise_phases(
     k: NDArray[np.int64], duration_s: float, dt_s: float, starts: int
 ) -> NDArray[np.float64]:
-    """Phases of least relative peak factor: from Schroeder's (and random starts), the
-    p-norm stand-in minimised for p = 4 to 256 (L-BFGS), then the zero-crossing shift."""
-    from scipy.optimize import minimize
-
+    """Phases of least relative peak factor (see the module documentation): a broad search
+    from Schroeder's and random phases on a coarse grid, the best few refined on the record's
+    own grid, then the zero-crossing shift."""
     t = np.arange(round(duration_s / dt_s), dtype=np.float64) * dt_s
     basis = 2.0 * np.pi * np.outer(t, k / duration_s)
+    # the search's grid: 16 points per period of the highest harmonic (or the record's own)
+    step = max(1, math.floor(duration_s / (16 * int(k.max())) / dt_s))
+    waves = np.exp(1j * basis)
+    coarse = waves[::step]
     rng = np.random.default_rng(20030101)  # reproducible designs
-    best_phi, best = np.zeros(k.size), math.inf
+    found = []
     for start in range(starts):
         phi = _schroeder_phases(k, duration_s) if start == 0 else rng.uniform(-np.pi, np.pi, k.size)
-        for power in (4.0, 16.0, 64.0, 256.0):
-            found = minimize(
-                _peak_cost,
-                phi,
-                args=(basis, power),
-                jac=True,
-                method="BFGS",
-                options={"maxiter": 200},
-            )
-            phi = np.asarray(found.x)
-        phi = _zero_crossing_shift(k, phi, duration_s, dt_s)
+        phi = _minimised(phi, coarse, SEARCH_POWERS, 100)
+        found.append((relative_peak_factor(np.cos(basis + phi).sum(axis=1)), start, phi))
+    found.sort(key=lambda item: (item[0], item[1]))
+    best_phi, best = found[0][2], found[0][0]
+    for _, _, phi in found[:REFINED]:
+        phi = _zero_crossing_shift(k, _minimised(phi, waves, REFINE_POWERS, 200), duration_s, dt_s)
         value = relative_peak_factor(np.cos(basis + phi).sum(axis=1))
         if value < best:
             best_phi, best = phi, value
-        if best <= TARGET_RPF:
-            break
     return np.asarray(np.angle(np.exp(1j * best_phi)))  # wrapped to [-pi, pi]
 
 
