@@ -109,3 +109,13 @@ def test_bad_input_is_one_line(capsys, flight: Path, args, words) -> None:
 def test_missing_file(capsys, tmp_path: Path) -> None:
     code, _, err = run(capsys, "identify", "transfer-function", str(tmp_path / "none.csv"))
     assert code == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_a_log_without_the_elevator_is_named(
+    capsys, validation_file: Callable[[str], Path]
+) -> None:
+    """The shared ArduPilot log has no RCOU or AETR: one line naming the missing channel."""
+    log = validation_file("ardupilot/center_0003.bin")
+    code, _, err = run(capsys, "identify", "transfer-function", str(log))
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "elevator_rad" in err
