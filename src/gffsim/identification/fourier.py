@@ -12,12 +12,12 @@ rounding. Multiplied by dt (and the phase factor exp(-j omega t_0) of the record
 sum is the trapezoid-like (Euler) approximation of the integral.
 
 ``endpoint_correction=True`` replaces it by the integral of the cubic interpolant through the
-samples (SIDPAC ``ficor``; Press et al., *Numerical Recipes*, 2nd ed., §13.9, ``dftcor``):
+samples (SIDPAC ``ficor``; Press et al., *Numerical Recipes*, 2nd ed., ``dftcor``):
 
     X(omega) = dt exp(-j omega t_0) [ W(theta) S(omega) + sum_{k<4} conj(a_k) x_k
                                      + exp(-j omega T) sum_{k<4} a_k x_{N-1-k} ],  theta = omega dt
 
-with W and a_k of Numerical Recipes eq. 13.9.13-14 (their exp(+j omega t) convention, hence the
+with W and a_k of Numerical Recipes' ``dftcor`` (their exp(+j omega t) convention, hence the
 conjugates), and their series for small theta. For a smooth record the error is then O(dt^4)
 instead of O(dt^2).
 

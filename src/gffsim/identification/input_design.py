@@ -4,7 +4,7 @@ design predicts (K&M ch. 9; SIDPAC mkmsswp, pf_cost, peakfactor).
 
 **Doublet and 3-2-1-1.** A square-wave input puts its energy in a band set by its pulse width
 w. The rule of thumb used here (K&M ch. 9; also Jategaonkar, *Flight Vehicle System
-Identification*, 2006, §2.5) is to place the peak of the input's energy spectrum |U(omega)|^2 on
+Identification*, 2006, ch. 2) is to place the peak of the input's energy spectrum |U(omega)|^2 on
 the short period's natural frequency omega_n. For a doublet |U|^2 is proportional to
 sin^4(omega w / 2) / omega^2, whose peak solves tan x = 2 x with x = omega w / 2, so
 w = 2.331 / omega_n (the "2.3 / omega_n" of the textbooks). The 3-2-1-1's spectrum is broad:
