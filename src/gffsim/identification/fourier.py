@@ -9,7 +9,7 @@ FFT's multiples of 2 pi / T. Its basis is the sum S(omega) = sum_n x_n exp(-j om
 computed either by the chirp-z transform (:func:`scipy.signal.czt`, as SIDPAC ``czts``) or by a
 direct sum at each frequency (any frequencies, also non-uniform). Both give the same numbers to
 rounding. Multiplied by dt (and the phase factor exp(-j omega t_0) of the record's start) the
-sum is the trapezoid-like (Euler) approximation of the integral.
+sum is the rectangle (Euler) rule for the integral.
 
 ``endpoint_correction=True`` replaces it by the integral of the cubic interpolant through the
 samples (SIDPAC ``ficor``; Press et al., *Numerical Recipes*, 2nd ed., ``dftcor``):
@@ -18,8 +18,8 @@ samples (SIDPAC ``ficor``; Press et al., *Numerical Recipes*, 2nd ed., ``dftcor`
                                      + exp(-j omega T) sum_{k<4} a_k x_{N-1-k} ],  theta = omega dt
 
 with W and a_k of Numerical Recipes' ``dftcor`` (their exp(+j omega t) convention, hence the
-conjugates), and their series for small theta. For a smooth record the error is then O(dt^4)
-instead of O(dt^2).
+conjugates), and their series for small theta. For a smooth record the error is then O(dt^4),
+where the rectangle rule's is O(dt) when the record's ends differ.
 
 :func:`remove_endpoint_line` is SIDPAC ``zep``: it subtracts the straight line through the first
 and the last sample, so the record starts and ends at 0 and the transform sees no jump at its
