@@ -60,6 +60,21 @@ CORE = [
     "windtunnel/liftcurve",
     "windtunnel/reduction",
     "windtunnel/report",
+    "flightdata/data",
+    "flightdata/resample",
+    "flightdata/smoothing",
+    "flightdata/derived",
+    "flightdata/maneuvers",
+    "flightdata/logsummary",
+    "identification/estimates",
+    "identification/output_error",
+    "identification/state_space",
+    "identification/regression",
+    "identification/stepwise",
+    "identification/fourier",
+    "identification/transfer_function",
+    "identification/frequency_regression",
+    "identification/synthetic",
 ]
 CORE_MODULES = {"gffsim." + m.replace("/", ".") for m in CORE}
 # packages whose __init__ runs when a core module in them is imported; they may load core only
@@ -69,6 +84,8 @@ CORE_PACKAGES = {
     "gffsim.analysis",
     "gffsim.dynamics",
     "gffsim.windtunnel",
+    "gffsim.flightdata",
+    "gffsim.identification",
 }
 # the packages' first-use loader (standard library only), which every package __init__ uses
 PLUMBING = {"gffsim._lazy"}

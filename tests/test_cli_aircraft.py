@@ -49,13 +49,28 @@ def test_list_gives_every_shipped_file_with_its_description(capsys):
 
 
 def _file_values(data: dict) -> dict[str, object]:
+    """``{"mass.mass_kg": 20.0, "calibration.elevator.pwm_us": [...], ...}``: nested tables
+    (``[calibration.elevator]``) flattened to dotted names."""
     values = {}
-    for table, content in data.items():
-        if table in ("sources", "aircraft"):
-            continue
+
+    def walk(prefix: str, content: dict) -> None:
         for key, value in content.items():
-            values[f"{table}.{key}"] = value
+            if isinstance(value, dict):
+                walk(f"{prefix}.{key}", value)
+            else:
+                values[f"{prefix}.{key}"] = value
+
+    for table, content in data.items():
+        if table not in ("sources", "aircraft"):
+            walk(table, content)
     return values
+
+
+def _source(data: dict, dotted: str) -> str:
+    """A field's source, or that of the nested table it is in (``calibration.elevator``)."""
+    sources = data["sources"]
+    table = dotted.rpartition(".")[0]
+    return sources.get(dotted, sources.get(table, "(no source given)"))
 
 
 def _shown_rows(out: str) -> dict[str, tuple[list[str], str]]:
@@ -91,7 +106,7 @@ def test_show_lists_every_value_with_unit_range_and_source(capsys, name):
         cells, source = rows[dotted]
         text = f"{value:.6g}" if isinstance(value, float) else str(value)
         assert cells[1] == text or cells[1].startswith(f"{text} "), (dotted, cells)
-        assert source == data["sources"].get(dotted, "(no source given)")
+        assert source == _source(data, dotted)
     if name == "gff14":  # whole rows against the file and the documented ranges
         assert rows["mass.mass_kg"][0] == ["mass_kg", "20 kg", "0.01 to 1,000,000"]
         assert rows["aerodynamics.alpha_max_deg"][0] == ["alpha_max_deg", "16 deg", "-90 to 90"]

@@ -44,7 +44,10 @@ HEAVY_MODULES = (
 # every command of `gffsim` (the lazy group must list each without importing it)
 COMMANDS = {
     "aircraft",
+    "design-input",
     "envelope",
+    "identify",
+    "log",
     "modes",
     "montecarlo",
     "paper",
@@ -310,3 +313,13 @@ def test_local_maxima_match_scipy_find_peaks():
             np.testing.assert_array_equal(found, expected, err_msg=str(x))
     x = np.sin(np.linspace(0, 40, 4001)) * np.exp(-np.linspace(0, 4, 4001))
     np.testing.assert_array_equal(_local_maxima(x), find_peaks(x)[0])
+
+
+def test_each_identify_stand_in_gives_its_commands_own_short_help():
+    # `gffsim identify --help` lists its methods without importing them; each line must be the
+    # one the command itself gives once imported
+    from gffsim.cli_identify import _IDENTIFY_COMMANDS
+
+    for name, (module, attribute, help_text) in _IDENTIFY_COMMANDS.items():
+        command = getattr(importlib.import_module(module), attribute)
+        assert command.get_short_help_str(limit=200) == help_text, name

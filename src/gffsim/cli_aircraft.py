@@ -128,7 +128,7 @@ def show(name_or_path: str) -> None:
             table.add_row(f"[bold]\\[{escape(section)}][/bold]", "", "")
             current = section
         value = f"{row['value']} {row['unit']}".strip()
-        source = shown(row["source"]) if row["source"] else "(no source given)"
+        source = shown(row["source"], limit=2000) if row["source"] else "(no source given)"
         cell = Group(Text(key), Padding(Text(source, style="dim"), (0, 0, 0, 2)))
         table.add_row(cell, Text(shown(value)), Text(row["range"]))
     console.print(table)

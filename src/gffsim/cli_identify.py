@@ -15,7 +15,7 @@ _IDENTIFY_COMMANDS: dict[str, tuple[str, str, str]] = {
     "regress": (
         "gffsim.cli_identify_regress",
         "regress",
-        "Equation-error: least squares with colored-residual errors, stepwise regression.",
+        "Equation-error regression of a coefficient on flight data DATA.",
     ),
     "output-error": (
         "gffsim.cli_identify_output_error",
@@ -32,9 +32,11 @@ _IDENTIFY_COMMANDS: dict[str, tuple[str, str, str]] = {
 
 @click.group(cls=LazyGroup, lazy=_IDENTIFY_COMMANDS)
 def identify() -> None:
-    """System identification from flight data (a simulate CSV, a .bin, a .ulg or Parquet).
+    """System identification from flight data: regression, output-error, transfer function.
 
-    Estimate the aerodynamic derivatives of the model file by equation-error regression,
-    output-error maximum likelihood (wind-tunnel values held fixed where wanted) or a
-    transfer-function fit, with standard errors corrected for colored residuals.
+    DATA is a simulate CSV (its measured *_meas columns used where present), any CSV with a
+    column map (--map), Parquet, an ArduPilot .bin or a PX4 .ulg. The aerodynamic derivatives
+    of the model file are estimated by equation-error regression, output-error maximum
+    likelihood (wind-tunnel values held fixed where wanted) or a transfer-function fit, with
+    standard errors corrected for colored residuals.
     """

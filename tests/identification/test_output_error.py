@@ -19,8 +19,8 @@ import pytest
 from scipy.optimize import brentq, least_squares
 
 from gffsim.errors import InputError
+from gffsim.identification.estimates import Estimate
 from gffsim.identification.output_error import (
-    Estimate,
     ModelDivergedError,
     colored_output_covariance,
     fit_output_error,

@@ -149,7 +149,14 @@ class _Log:
 def _import_dfreader() -> Any:
     try:
         from pymavlink import DFReader
-    except ImportError:
+    except ImportError as error:
+        import importlib.util
+
+        if importlib.util.find_spec("pymavlink") is not None:  # installed, but broken
+            raise InputError(
+                f"pymavlink is installed but does not import ({shown(error)}); reinstall it: "
+                f"{LOGS_EXTRA}"
+            ) from None
         raise InputError(
             f"reading an ArduPilot DataFlash log needs pymavlink: {LOGS_EXTRA}"
         ) from None

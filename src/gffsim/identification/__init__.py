@@ -18,7 +18,7 @@ _SOURCES: dict[str, str] = {
     "synthetic_flight": "gffsim.identification.synthetic",
     "updated_aircraft": "gffsim.identification.update",
     "write_updated_aircraft": "gffsim.identification.update",
-    "Estimate": "gffsim.identification.output_error",
+    "Estimate": "gffsim.identification.estimates",
     "ModelDivergedError": "gffsim.identification.output_error",
     "OutputErrorModel": "gffsim.identification.output_error",
     "OutputErrorResult": "gffsim.identification.output_error",
@@ -101,6 +101,7 @@ if TYPE_CHECKING:
         AircraftModel,
         identify_aircraft,
     )
+    from gffsim.identification.estimates import Estimate
     from gffsim.identification.fourier import (
         finite_fourier_transform,
         frequency_grid_hz,
@@ -124,7 +125,6 @@ if TYPE_CHECKING:
         square_wave_input,
     )
     from gffsim.identification.output_error import (
-        Estimate,
         ModelDivergedError,
         OutputErrorModel,
         OutputErrorResult,

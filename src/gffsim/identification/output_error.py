@@ -30,9 +30,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gffsim.errors import InputError
+from gffsim.identification.estimates import Estimate
 
 __all__ = [
-    "Estimate",
     "ModelDivergedError",
     "OutputErrorModel",
     "OutputErrorResult",
@@ -48,26 +48,6 @@ CORRELATION_LIMIT = 0.9
 # depend on the parameter at all.
 SINGULAR_LIMIT = 1e-8
 NULL_DIRECTION_SHARE = 0.1
-
-
-@dataclass(frozen=True)
-class Estimate:
-    """One estimated parameter with its standard errors (in the parameter's own unit).
-
-    Attributes
-    ----------
-    value
-        The estimate.
-    std_error
-        The standard error corrected for colored residuals (SIDPAC ``m_colores``/``r_colores``);
-        equal to ``std_error_white`` when no correction was asked for.
-    std_error_white
-        The Cramér-Rao (white-residual) standard error.
-    """
-
-    value: float
-    std_error: float
-    std_error_white: float
 
 
 class ModelDivergedError(Exception):

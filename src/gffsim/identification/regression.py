@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gffsim.errors import InputError, shown
-from gffsim.identification.output_error import Estimate  # one class for every method
+from gffsim.identification.estimates import Estimate
 
 __all__ = [
     "BIAS",

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gffsim.errors import InputError, shown
-from gffsim.identification.output_error import Estimate
+from gffsim.identification.estimates import Estimate
 from gffsim.identification.regression import RegressionResult, least_squares
 
 __all__ = [
