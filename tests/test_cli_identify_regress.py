@@ -200,3 +200,29 @@ def test_samples_in_a_gap_are_left_out_and_said(capsys, flights, tmp_path):
     _, whole, _ = regress(capsys, path, *args)
     for name, estimate in json.loads(whole)["parameters"].items():
         assert result["parameters"][name]["value"] == pytest.approx(estimate["value"], rel=1e-3)
+
+
+def test_a_stepped_elevator_without_the_servo_is_warned_and_the_servo_cures_it(
+    capsys, gff14, tmp_path
+):
+    # a 1 deg doublet: without the servo its steps reach the differentiated pitch rate half a
+    # sample late (Cm_q comes out about 30 % low), which the command says; flown through the
+    # servo (a lag, as on the aircraft) the regression recovers the model file's Cm_q
+    words = "sees each step half a sample late"
+    cm_q = {}
+    for label, extra in (("steps", []), ("servo", ["--actuator"])):
+        path = tmp_path / f"{label}.csv"
+        assert main(["simulate", "--airspeed", "40", "--altitude", "100", "--duration", "20",
+                     "--maneuver", "doublet", "--out", str(path), *extra]) == 0  # fmt: skip
+        capsys.readouterr()
+        code, out, err = regress(
+            capsys, path, "--response", "Cm", "--regressors", "alpha_rad,qhat,elevator_rad",
+            "--json",
+        )  # fmt: skip
+        assert code == 0
+        found = json.loads(out)
+        assert (words in err) == (label == "steps")
+        assert any(words in w for w in found["warnings"]) == (label == "steps")
+        cm_q[label] = found["parameters"]["qhat"]["value"]
+    assert cm_q["servo"] == pytest.approx(gff14.aero.cm_q_per_rad, rel=0.03)
+    assert cm_q["steps"] > 1.15 * gff14.aero.cm_q_per_rad  # less damping than the truth

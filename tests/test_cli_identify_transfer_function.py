@@ -98,6 +98,8 @@ def test_twin_otter_from_a_csv(
         (["--numerator-order", "3"], "--numerator-order"),
         (["--output", "no_such_channel"], "no_such_channel"),
         (["--from", "10", "--to", "5"], "--to"),
+        (["--from", "5", "--to", "5.5"], "shorter than one period"),
+        (["--output", "elevator_rad"], "is the --input itself"),
     ],
 )
 def test_bad_input_is_one_line(capsys, flight: Path, args, words) -> None:

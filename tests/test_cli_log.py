@@ -184,3 +184,29 @@ def test_a_corrupt_log_gives_one_line_and_none_of_pymavlinks_chatter(
         f"gffsim: error: {bad}: the DataFlash log is corrupt: 42 of its {len(raw)} bytes are "
         "not part of any message"
     ]
+
+
+def test_info_and_convert_list_the_manoeuvres_flown(capsys, tmp_path):
+    # a 1 deg doublet flown from 2 s with 0.5 s half-periods: it leaves trim at 2 s and is
+    # back at 3 s, the times of the command itself (gffsim.inputs.doublet)
+    out_bin = tmp_path / "flight.bin"
+    code, _, err = simulate(
+        capsys, "--duration", "6", "--maneuver", "doublet", "--start", "2", "--width", "0.5",
+        "--out", str(tmp_path / "flight.csv"), "--log", str(out_bin),
+    )  # fmt: skip
+    assert code == 0, err
+    code, out, err = run(capsys, "info", str(out_bin), "--aircraft", "gff14", "--json")
+    assert code == 0, err
+    (found,) = json.loads(out)["maneuvers"]
+    assert found["kind"] == "doublet"
+    assert found["start_s"] == pytest.approx(2.0, abs=0.011)
+    assert found["end_s"] == pytest.approx(3.0, abs=0.011)
+    assert found["peak_rad"] == pytest.approx(np.radians(1.0), rel=0.01)
+    code, out, err = run(
+        capsys, "convert", str(out_bin), "--aircraft", "gff14", "--out", str(tmp_path / "c.csv")
+    )
+    assert code == 0, err
+    assert "elevator manoeuvres (1)" in out and "doublet" in out
+    # without the calibration the elevator stays a pulse width: no manoeuvre is claimed
+    code, out, _ = run(capsys, "info", str(out_bin))
+    assert code == 0 and "manoeuvres" not in out

@@ -241,3 +241,22 @@ def test_a_failure_leaves_no_new_folder(tmp_path, monkeypatch):
     with pytest.raises(InputError, match="unreadable"):
         reproduce_paper(tmp_path / "paper")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_report_has_the_papers_loop_with_the_truth_recovered(report):
+    # the synthetic flight test identified with CL_alpha held: in still air each coefficient
+    # must come back within 3 of its standard errors of the truth it was flown with
+    text = _text(report)
+    loop = text.split("## The paper's loop", 1)[1].split("\n## ", 1)[0]
+    assert "held at the wind-tunnel value" in loop
+    still = loop.split("### Still air", 1)[1].split("###", 1)[0]
+    rows = [line for line in still.splitlines() if line.startswith("| C") and "---" not in line]
+    assert {row.split("|")[1].strip() for row in rows} == {
+        "CD0", "CL0", "Cm0", "Cm_alpha_per_rad", "Cm_q_per_rad", "Cm_delta_e_per_rad",
+    }  # fmt: skip
+    for row in rows:
+        cells = [cell.strip() for cell in row.strip("|").split("|")]
+        truth, found = float(cells[2]), float(cells[3])
+        error = max(float(cells[4]), float(cells[5]))
+        assert abs(found - truth) <= 3 * error, cells
+    assert "fig_identification_fit.png" in loop

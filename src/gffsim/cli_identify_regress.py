@@ -382,6 +382,11 @@ def regress(
             "colored-residual errors treat the rest as consecutive",
             err=True,
         )
+    from gffsim.flightdata.csvfile import HELD_ELEVATOR_NOTE
+
+    if HELD_ELEVATOR_NOTE in flight.notes:
+        summary["warnings"] = [HELD_ELEVATOR_NOTE, *summary["warnings"]]
+        click.echo(f"warning: {HELD_ELEVATOR_NOTE}", err=True)
     for text in fit.warnings:
         click.echo(f"warning: {text}", err=True)
     if as_json:

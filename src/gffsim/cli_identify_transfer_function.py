@@ -211,7 +211,16 @@ def transfer_function(
     from gffsim.flightdata.read import read_flight_data
     from gffsim.identification.transfer_function import fit_transfer_function
 
+    if input_name == output_name:
+        raise InputError(f"--output {shown(output_name)} is the --input itself; give another")
     flight = read_flight_data(data, column_map=mapping, start_s=start_s, end_s=end_s)
+    length_s = float(flight.time_s[-1] - flight.time_s[0])
+    if length_s * low < 1.0:
+        raise InputError(
+            f"{shown(data)}: the record is {length_s:.3g} s long, shorter than one period of "
+            f"the band's lowest frequency ({low:g} Hz: {1 / low:.3g} s); give a longer window "
+            "(--from/--to) or a higher --band"
+        )
     u = flight.channel(input_name)
     z = flight.channel(output_name)
     for name in (input_name, output_name):
@@ -235,6 +244,12 @@ def transfer_function(
     summary: dict[str, Any] = fit.summary()
     summary["data"] = shown(str(data))
     summary["window_s"] = [float(flight.time_s[0]), float(flight.time_s[-1])]
+    from gffsim.flightdata.csvfile import HELD_ELEVATOR_NOTE
+
+    held = HELD_ELEVATOR_NOTE in flight.notes and "elevator_rad" in (input_name, output_name)
+    summary["warnings"] = [HELD_ELEVATOR_NOTE] if held else []
+    for text in summary["warnings"]:
+        click.echo(f"warning: {text}", err=True)
     if figure is not None:
         title = f"{shown(str(data))}: {output_name}/{input_name}, {low:g}-{high:g} Hz"
         with plan.writing() as staged:

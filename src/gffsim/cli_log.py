@@ -9,6 +9,7 @@ log. The readers (pymavlink, pyulog) are imported when a command runs, never at 
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -86,10 +87,47 @@ def info(log_file: str, aircraft: str | None, as_json: bool) -> None:
         from gffsim.flightdata.px4 import ulog_summary
 
         summary = ulog_summary(log_file, aircraft=plane)
+    found = _maneuvers(log_file, suffix, plane) if "elevator_rad" in summary.found else []
     if as_json:
-        click.echo(json_text(summary.as_dict(), what="the log summary"))
+        record = summary.as_dict()
+        record["maneuvers"] = [
+            {"start_s": m.start_s, "end_s": m.end_s, "kind": m.kind, "peak_rad": m.peak}
+            for m in found
+        ]
+        click.echo(json_text(record, what="the log summary"))
     else:
         click.echo(summary.text())
+        if "elevator_rad" in summary.found:
+            click.echo("")
+            click.echo("\n".join(_maneuver_lines(found)))
+
+
+def _maneuvers(log_file: str, suffix: str, plane: Any) -> list[Any]:
+    """The elevator manoeuvres of a log (:func:`gffsim.flightdata.maneuvers.find_maneuvers`)."""
+    from gffsim.flightdata.maneuvers import find_maneuvers
+
+    if suffix == ".bin":
+        from gffsim.flightdata.ardupilot import read_dataflash
+
+        data = read_dataflash(log_file, aircraft=plane)
+    else:
+        from gffsim.flightdata.px4 import read_ulog
+
+        data = read_ulog(log_file, aircraft=plane)
+    return find_maneuvers(data)
+
+
+def _maneuver_lines(found: list[Any]) -> list[str]:
+    """The manoeuvres found, one line each, for the terminal."""
+    if not found:
+        return ["elevator manoeuvres: none found (no input above the noise)"]
+    lines = [f"elevator manoeuvres ({len(found)}), on the log's clock:"]
+    for m in found:
+        lines.append(
+            f"  {m.kind:<9s} {m.start_s:9.2f} to {m.end_s:9.2f} s  "
+            f"({m.duration_s:.2f} s, peak {math.degrees(m.peak):+.2f} deg)"
+        )
+    return lines
 
 
 @log.command("convert")
@@ -197,3 +235,7 @@ def convert(
         )
     for note in data.notes:
         click.echo(f"  note: {note}")
+    if "elevator_rad" in data:
+        from gffsim.flightdata.maneuvers import find_maneuvers
+
+        click.echo("\n".join(_maneuver_lines(find_maneuvers(data))))

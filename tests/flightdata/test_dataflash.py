@@ -58,6 +58,20 @@ def pymavlink_messages(path: Path) -> tuple[dict[str, list[dict]], dict[str, flo
     return found, dict(reader.params), reader
 
 
+def _unit(messages: dict[str, list[dict]], name: str, column: str) -> str:
+    """A column's unit label, from the log's FMT (type and columns), FMTU (a unit id per
+    column) and UNIT (id -> label) messages."""
+
+    def char(value: object) -> str:
+        return chr(value) if isinstance(value, int) else str(value)
+
+    (fmt,) = [m for m in messages["FMT"] if m["Name"] == name]
+    (fmtu,) = [m for m in messages["FMTU"] if m["FmtType"] == fmt["Type"]]
+    labels = {char(m["Id"]): m["Label"] for m in messages["UNIT"]}
+    unit_id = fmtu["UnitIds"][fmt["Columns"].split(",").index(column)]
+    return labels[char(unit_id)]
+
+
 @pytest.fixture(scope="module")
 def mavlink(written):
     return pymavlink_messages(written[1])
@@ -90,18 +104,17 @@ def test_the_log_reads_back_as_the_csv_path_to_1e9(run, written, gff14):
 
 
 def test_pymavlink_finds_every_message_unit_and_parameter(run, mavlink, gff14):
-    messages, params, reader = mavlink
+    messages, params, _reader = mavlink
     n = run.time_s.size
     for name in MESSAGES:
         assert len(messages[name]) == n, name
     (text,) = messages["MSG"]
     assert text["Message"].startswith("gffsim rehearsal of gff14: elevator 3-2-1-1")
-    # the units pymavlink attaches from FMTU and UNIT
-    att = reader.formats[reader.name_to_id["ATT"]]
-    assert att.units[att.columns.index("Pitch")] == "deg"
-    imu = reader.formats[reader.name_to_id["IMU"]]
-    assert imu.units[imu.columns.index("GyrY")] == "rad/s"
-    assert imu.units[imu.columns.index("AccZ")] == "m/s/s"
+    # the units, decoded from the FMT, FMTU and UNIT messages as pymavlink hands them over
+    # (newer pymavlink also attaches them to its formats; 2.4.41 does not)
+    assert _unit(messages, "ATT", "Pitch") == "deg"
+    assert _unit(messages, "IMU", "GyrY") == "rad/s"
+    assert _unit(messages, "IMU", "AccZ") == "m/s/s"
     # TimeUS is the run's clock in whole microseconds (100 Hz: 10,000 us apart)
     stamps = np.array([m["TimeUS"] for m in messages["ATT"]])
     np.testing.assert_array_equal(stamps, np.arange(n) * 10_000)

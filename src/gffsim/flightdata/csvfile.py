@@ -107,6 +107,17 @@ _SUFFIX_UNITS: Mapping[str, str] = {
 
 _TIME = "time_s"
 _MEAS = "_meas_"
+# what every simulate CSV has; a run with the servo adds elevator_cmd_rad
+_SIMULATE_COLUMNS = frozenset({"time_s", "elevator_rad", "pitch_rate_radps", "distance_m", "nz_g"})
+HELD_ELEVATOR_NOTE = (
+    "elevator_rad comes from a run without the servo, so it may change in steps (a doublet, "
+    "or a file input held between its samples): a regression on the differentiated pitch "
+    "rate, or a transfer function, sees each step half a sample late, which biases Cm_q and "
+    "the short period; for these methods fly the rehearsal with the servo (gffsim simulate "
+    "--actuator) or an input interpolated linearly, or use output-error, which holds the "
+    "input as the run did"
+)
+"""The note of a simulate CSV whose elevator is the command itself (no servo between)."""
 
 
 def channel_unit(name: str) -> str:
@@ -516,6 +527,8 @@ def _flight_data(
     notes: tuple[str, ...] = ()
     if measured and any(_MEAS in origin for origin in origins.values()):
         notes = ("the *_meas_* columns (sensor outputs) replace their channels",)
+    if not column_map and _SIMULATE_COLUMNS <= set(header) and "elevator_cmd_rad" not in header:
+        notes = (*notes, HELD_ELEVATOR_NOTE)
     return _on_one_grid(time_s, channels, units, origins, label, source, aircraft, rate_hz, notes)
 
 
