@@ -204,3 +204,9 @@ def test_two_windows_are_two_manoeuvres_each_from_its_own_start(capsys, csv_path
     assert code == 2 and "ends before it starts" in err
     code, _, err = run(capsys, *args, "--window", "0:4", "--from", "1")
     assert code == 2 and "give one of them" in err
+
+
+def test_overlapping_windows_are_refused(capsys, csv_path):
+    # two manoeuvres sharing samples would count those twice: standard errors too small
+    code, _, err = run(capsys, csv_path, "--estimate", "Cm0", "--window", "1:6", "--window", "4:9")
+    assert code == 2 and err.count("\n") == 1 and "overlap" in err

@@ -165,6 +165,7 @@ def test_readable_table(capsys, flights):
         (["--response", "Cm", "--regressors", "qhat", "--stepwise", "qhat"], "one"),
         (["--response", "Cm", "--regressors", "qhat", "--from", "5", "--to", "2"], "after"),
         (["--response", "Cm", "--regressors", "qhat", "--from", "20"], "fewer than 2 samples"),
+        (["--response", "Cm", "--regressors", "alpha_rad,Cm"], "also among the regressors"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(capsys, flights, args, words):

@@ -210,3 +210,10 @@ def test_info_and_convert_list_the_manoeuvres_flown(capsys, tmp_path):
     # without the calibration the elevator stays a pulse width: no manoeuvre is claimed
     code, out, _ = run(capsys, "info", str(out_bin))
     assert code == 0 and "manoeuvres" not in out
+
+
+def test_a_ulog_cut_before_its_data_is_one_line_exit_2(capsys, validation_file, tmp_path):
+    cut = tmp_path / "cut.ulg"
+    cut.write_bytes(validation_file("px4/sample_log_small.ulg").read_bytes()[:5000])
+    code, _, err = run(capsys, "info", str(cut))
+    assert code == 2 and err.count("\n") == 1 and "holds no logged data" in err

@@ -52,6 +52,12 @@ class FiniteFloat(click.FloatRange):
     ) -> None:
         super().__init__(min=min, max=max, min_open=min_open, max_open=max_open, clamp=False)
 
+    def _describe_range(self) -> str:
+        """The range for the help, or "finite" without bounds (click would say x<=None)."""
+        if self.min is None and self.max is None:
+            return "finite"
+        return super()._describe_range()
+
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
         """Parse ``value`` as a finite float within the range (click's hook)."""
         number = float(click.FLOAT.convert(value, param, ctx))

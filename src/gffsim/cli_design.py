@@ -381,7 +381,10 @@ def design_input(
     for line in chosen.lines:
         click.echo(f"  {line}")
     prediction = chosen.summary["predicted_standard_errors"]
-    click.echo(f"  predicted standard errors (outputs {', '.join(chosen.summary['outputs'])}):")
+    click.echo(
+        "  predicted standard errors, the Cramer-Rao lower bounds for white sensor noise "
+        f"(outputs {', '.join(chosen.summary['outputs'])}; a fit's own errors come out larger):"
+    )
     for name, entry in prediction.items():
         click.echo(
             f"    {name:<20} {entry['value']:>11.5g} +- {entry['std_error']:.3g} "

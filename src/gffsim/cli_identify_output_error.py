@@ -10,6 +10,7 @@ the parameter table. Importing this module loads neither scipy, numba nor matplo
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -138,7 +139,8 @@ def _echo(summary: dict[str, Any]) -> None:
         f"{data['start_s']:.3f} to {data['end_s']:.3f} s; aircraft {summary['aircraft']}"
     )
     state = "converged" if summary["converged"] else "NOT converged"
-    click.echo(f"  {state} after {summary['iterations']} iterations ({summary['reason']})")
+    why = "" if summary["reason"] == "converged" else f" ({summary['reason']})"
+    click.echo(f"  {state} after {summary['iterations']} iterations{why}")
     width = max(len(n) for n in summary["parameters"])
     click.echo(
         f"  {'parameter':<{width}}  {'estimate':>12}  {'std error':>10}  {'Cramer-Rao':>10}  "
@@ -305,6 +307,13 @@ def output_error(
     """
     end_s, model_file = _split_to(to_values)
     spans = [_window(text) for text in windows]
+    ordered = sorted(spans)
+    for (a0, a1), (b0, b1) in itertools.pairwise(ordered):
+        if b0 < a1:  # the same samples would count twice, and the errors come out too small
+            raise InputError(
+                f"--window {a0:g}:{a1:g} and --window {b0:g}:{b1:g} overlap; give manoeuvres "
+                "that do not share samples"
+            )
     if spans and (start_s is not None or end_s is not None):
         raise InputError("--window and --from/--to S both cut the data: give one of them")
     if (update_name is None) != (model_file is None):

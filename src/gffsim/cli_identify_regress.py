@@ -286,6 +286,11 @@ def regress(
         from gffsim.flightdata.csvfile import parse_column_map
 
         mapping = parse_column_map(column_map)
+    if any(response in t.channels for t in terms):
+        raise InputError(
+            f"--response {shown(response)} is also among the regressors: a model of a "
+            "coefficient by itself explains nothing"
+        )
     needed = [response, *(c for t in terms for c in t.channels)]
 
     def load(path: str, start: float | None, end: float | None) -> tuple[FlightData, Any]:

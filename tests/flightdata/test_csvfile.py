@@ -136,6 +136,8 @@ def test_parse_column_map() -> None:
         (["alpha_rad=:deg"], "no column name"),
         (["alpha_rad=AOA:furlong"], "unknown unit 'furlong'; known units: 1, %"),
         (["a=X", "a=Y"], "channel a given twice"),
+        (["alpah_rad=AOA:deg"], "did you mean alpha_rad?"),
+        (["pitch_rate_rad=Q"], "did you mean pitch_rate_radps?"),
     ],
 )
 def test_parse_column_map_rejects(texts, message) -> None:

@@ -182,8 +182,26 @@ def parse_column_map(texts: Iterable[str]) -> dict[str, tuple[str, str | None]]:
             )
         if channel in mapping:
             raise InputError(f"column map entry '{shown(text)}': channel {channel} given twice")
+        near = _near_channel(channel)
+        if near is not None:
+            raise InputError(
+                f"column map entry '{shown(text)}': '{shown(channel)}' is not a channel gffsim "
+                f"reads; did you mean {near}? (a name of your own is kept as it is only when it "
+                "is not that close to one of gffsim's)"
+            )
         mapping[channel] = (column, unit or None)
     return mapping
+
+
+def _near_channel(name: str) -> str | None:
+    """The channel gffsim knows that ``name`` looks like a misspelling of, or None."""
+    import difflib
+
+    known = ["time_s", *CHANNEL_UNITS]
+    if name in known:
+        return None
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.85)
+    return close[0] if close else None
 
 
 def read_csv(

@@ -134,6 +134,11 @@ class _Ulog:
         self.topics: dict[tuple[str, int], dict[str, NDArray[Any]]] = {
             (d.name, int(d.multi_id)): d.data for d in self.ulog.data_list
         }
+        if not any(data["timestamp"].size for data in self.topics.values()):
+            raise InputError(
+                f"{self.source}: the ULog holds no logged data (an empty log, or one cut off "
+                "before its first data message)"
+            )
 
     def field(self, topic: str, name: str, instance: int = 0) -> Series | None:
         data = self.topics.get((topic, instance))
