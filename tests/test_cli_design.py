@@ -32,11 +32,15 @@ def test_multisine_csv_flies_with_simulate(capsys, tmp_path) -> None:
     assert code == 0, err
     summary = json.loads(out)
     assert csv.read_text().splitlines()[0] == "time_s,elevator_rad"
-    assert (designed / "in.png").stat().st_size > 0
+    from matplotlib.image import imread
+
+    image = imread(designed / "in.png")  # a real figure, not an empty canvas
+    assert image.shape[0] > 300 and np.ptp(image[..., :3]) > 0.5
     signal = read_input_file(csv)
     u = signal.elevator.values
     assert np.max(np.abs(u)) == pytest.approx(math.radians(summary["amplitude_deg"]), rel=1e-6)
-    assert summary["amplitude_deg"] <= 2.0 and summary["limited_by"] in ("none", "n_z", "alpha")
+    # 2 deg at 40 m/s pulls more than the 2 g of the default n_z range: it is cut by n_z
+    assert summary["amplitude_deg"] < 2.0 and summary["limited_by"] == "n_z"
     assert set(summary["predicted_standard_errors"]) == {
         "CD0", "CL0", "CL_alpha_per_rad", "Cm0", "Cm_alpha_per_rad", "Cm_q_per_rad",
         "Cm_delta_e_per_rad",

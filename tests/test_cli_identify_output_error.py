@@ -210,3 +210,32 @@ def test_overlapping_windows_are_refused(capsys, csv_path):
     # two manoeuvres sharing samples would count those twice: standard errors too small
     code, _, err = run(capsys, csv_path, "--estimate", "Cm0", "--window", "1:6", "--window", "4:9")
     assert code == 2 and err.count("\n") == 1 and "overlap" in err
+
+
+def test_simulate_to_bin_to_identify_gives_the_csv_paths_estimates_to_1e9(capsys, tmp_path):
+    """The round trip of the issue: one gffsim simulate run written as CSV and as a DataFlash
+    log, read back (the log through pymavlink), identified by output error converged tightly:
+    the same estimates to 1e-9. (At the default tolerance the optimiser stops within 3e-9 on
+    Cm_q: where it stops, not the data, which agree to 1e-13.)"""
+    pytest.importorskip("pymavlink")
+    from gffsim.flightdata.read import read_flight_data
+    from gffsim.identification import identify_aircraft
+
+    csv, log = tmp_path / "run.csv", tmp_path / "run.bin"
+    assert main(["simulate", "--airspeed", "40", "--altitude", "100", "--duration", "12",
+                 "--maneuver", "3211", "--amplitude-deg", "1", "--width", "0.3", "--sensors",
+                 "--seed", "1", "--out", str(csv), "--log", str(log)]) == 0  # fmt: skip
+    capsys.readouterr()
+    names = ["Cm0", "Cm_alpha_per_rad", "Cm_q_per_rad", "Cm_delta_e_per_rad"]
+    base = gffsim.load_aircraft("gff14")
+    found = {
+        path.suffix: identify_aircraft(
+            base, read_flight_data(path, aircraft="gff14"), names, tolerance=1e-12
+        ).result
+        for path in (csv, log)
+    }
+    assert found[".csv"].converged and found[".bin"].converged
+    for name in names:
+        assert found[".bin"].parameters[name].value == pytest.approx(
+            found[".csv"].parameters[name].value, abs=1e-9
+        ), name

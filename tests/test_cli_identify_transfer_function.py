@@ -66,7 +66,10 @@ def test_text_and_bode_plot(capsys, flight: Path, tmp_path: Path) -> None:
     )  # fmt: skip
     assert code == 0, err
     assert "wn =" in out and "denominator" in out
-    assert plot.stat().st_size > 0
+    from matplotlib.image import imread
+
+    image = imread(plot)  # a real figure, not an empty canvas
+    assert image.shape[0] > 300 and np.ptp(image[..., :3]) > 0.5
 
 
 def test_twin_otter_from_a_csv(

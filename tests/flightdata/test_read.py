@@ -96,8 +96,6 @@ def test_reading_a_csv_loads_no_log_library(tmp_path, data) -> None:
     [("ardupilot/center_0003.bin", "ardupilot"), ("px4/sample_log_small.ulg", "px4")],
 )
 def test_logs_dispatch_to_their_readers(validation_file, relative, module) -> None:
-    if importlib.util.find_spec(f"gffsim.flightdata.{module}") is None:
-        pytest.skip(f"gffsim.flightdata.{module} is not in this tree yet")
     path = validation_file(relative)
     reader = importlib.import_module(f"gffsim.flightdata.{module}")
     direct = getattr(reader, "read_dataflash" if module == "ardupilot" else "read_ulog")(path)

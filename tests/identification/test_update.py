@@ -72,7 +72,9 @@ def test_every_command_flies_it(fit, tmp_path, capsys):
     out = tmp_path / "run.csv"
     flags = ["--duration", "2", "--maneuver", "doublet", "--amplitude-deg", "0.5"]
     assert main(["simulate", *common, *flags, "--out", str(out)]) == 0, capsys.readouterr().err
-    assert out.stat().st_size > 0
+    first = np.loadtxt(out, delimiter=",", skiprows=1, max_rows=1, usecols=(2, 7))
+    # the run starts at the identified aircraft's trim: its alpha and elevator
+    np.testing.assert_allclose(first, [expected.alpha_rad, expected.elevator_rad], atol=1e-12)
 
 
 def test_never_over_a_file_and_never_a_fit_that_did_not_converge(fit, tmp_path):
