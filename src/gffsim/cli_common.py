@@ -17,6 +17,7 @@ from gffsim.errors import InputError, NoSolutionError, shown
 from gffsim.fileio import check_name_length, check_regular_target
 
 __all__ = [
+    "COLUMN_MAP_OPTION",
     "FiniteFloat",
     "OutputPlan",
     "figure_path",
@@ -196,6 +197,16 @@ def first_non_finite(data: object, where: str = "") -> tuple[str, float] | None:
         if found is not None:
             return found
     return None
+
+
+COLUMN_MAP_OPTION = click.option(
+    "--map",
+    "column_map",
+    multiple=True,
+    metavar="CHANNEL=COLUMN[:UNIT]",
+    help="For a CSV whose columns are not gffsim's: e.g. alpha_rad=AOA:deg (repeat).",
+)
+"""``--map``, the column map of a CSV that is not gffsim's (the identify commands')."""
 
 
 def json_text(data: object, *, what: str = "the result") -> str:

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from gffsim.cli import _aircraft_option, _Deferred, load_aircraft
-from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
+from gffsim.cli_common import COLUMN_MAP_OPTION, FiniteFloat, OutputPlan, json_text
 from gffsim.errors import InputError, NoSolutionError, shown
 
 if TYPE_CHECKING:
@@ -235,13 +235,7 @@ def _echo(summary: dict[str, Any]) -> None:
     metavar="OUTPUTS",
     help="Outputs with a constant bias to estimate, separated by commas.",
 )
-@click.option(
-    "--map",
-    "column_map",
-    multiple=True,
-    metavar="CHANNEL=COLUMN[:UNIT]",
-    help="For a CSV whose columns are not gffsim's: e.g. alpha_rad=AOA:deg (repeat).",
-)
+@COLUMN_MAP_OPTION
 @click.option(
     "--rate",
     "rate_hz",

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from gffsim.cli import _aircraft_option, _Deferred
-from gffsim.cli_common import FiniteFloat, json_text
+from gffsim.cli_common import COLUMN_MAP_OPTION, FiniteFloat, json_text
 from gffsim.errors import InputError, shown
 
 if TYPE_CHECKING:
@@ -222,13 +222,7 @@ def _estimates(parameters: Any) -> dict[str, dict[str, float]]:
     help="Start of the time window [s, on the data's clock].",
 )
 @click.option("--to", "end_s", type=FiniteFloat(), metavar="S", help="End of the time window [s].")
-@click.option(
-    "--map",
-    "column_map",
-    multiple=True,
-    metavar="CHANNEL=COLUMN[:UNIT]",
-    help="For a CSV whose columns are not gffsim's: e.g. alpha_rad=AOA:deg (repeat).",
-)
+@COLUMN_MAP_OPTION
 @click.option(
     "--thrust-N",
     "thrust_N",

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
+from gffsim.cli_common import COLUMN_MAP_OPTION, FiniteFloat, OutputPlan, json_text
 from gffsim.errors import InputError, shown
 
 if TYPE_CHECKING:
@@ -154,13 +154,7 @@ def _polynomial(coefficients: Any) -> str:
     help="Start of the time window [s, on the data's clock].",
 )
 @click.option("--to", "end_s", type=FiniteFloat(), metavar="S", help="End of the time window [s].")
-@click.option(
-    "--map",
-    "column_map",
-    multiple=True,
-    metavar="CHANNEL=COLUMN[:UNIT]",
-    help="For a CSV whose columns are not gffsim's: e.g. elevator_rad=DE:deg (repeat).",
-)
+@COLUMN_MAP_OPTION
 @click.option(
     "--plot",
     "plot_path",
