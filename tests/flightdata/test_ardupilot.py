@@ -254,3 +254,22 @@ def test_a_servo_output_without_pulses_is_left_out_not_read_as_full_throw():
     np.testing.assert_array_equal(t, [1.1, 1.2])
     np.testing.assert_allclose(np.degrees(elevator), [0.0, 12.5])
     assert any("no servo pulse" in note for note in found.notes)
+
+
+def test_without_att_the_pitch_comes_from_the_ekf(tmp_path, trim_40mps):
+    # a log whose attitude message is named NKF1 (EKF2, older ArduPilot) or XKF1 (EKF3): the
+    # same field Pitch, so theta must be the ATT log's to the last bit
+    from gffsim.flightdata.dataflash import write_dataflash
+    from gffsim.inputs import doublet
+    from gffsim.simulate import simulate
+
+    run = simulate(trim_40mps.aircraft, trim_40mps, 2.0, elevator=doublet(0.02, 0.5, 0.3))
+    original = write_dataflash(run, tmp_path / "att.bin")
+    with_att = read_dataflash(original)
+    data = original.read_bytes()
+    for name in (b"NKF1", b"XKF1"):
+        renamed = tmp_path / f"{name.decode()}.bin"
+        renamed.write_bytes(data.replace(b"ATT\x00", name, 1))  # in the FMT record only
+        found = read_dataflash(renamed)
+        assert found.origins["theta_rad"] == f"{name.decode()}.Pitch"
+        np.testing.assert_array_equal(found["theta_rad"], with_att["theta_rad"])

@@ -4,7 +4,8 @@ The log's clock is kept: every message's ``TimeUS`` (microseconds since boot) ti
 time in seconds, so the rows of the flight data match the log. Where each channel comes from
 (ArduPilot's log message documentation, ``ardupilot.org/plane/docs/logmessages.html``):
 
-- ``theta_rad``: ATT.Pitch [deg]; without ATT, the EKF's XKF1.Pitch (core 0), then AHR2.Pitch.
+- ``theta_rad``: ATT.Pitch [deg]; without ATT, the EKF's XKF1.Pitch (EKF3, core 0), then
+  NKF1.Pitch (EKF2, older logs), then AHR2.Pitch.
 - ``pitch_rate_radps``: IMU.GyrY [rad/s] (instance 0). No other message carries the body pitch
   rate: XKF1 and AHR2 log attitude, not rates.
 - ``a_x_mps2``, ``a_z_mps2``: IMU.AccX, IMU.AccZ [m/s^2], body axes, z down (about -9.8 in
@@ -89,7 +90,7 @@ SEA_LEVEL_DENSITY_KGPM3 = SEA_LEVEL_PRESSURE_PA / (GAS_CONSTANT_JPKGK * SEA_LEVE
 DATAFLASH_CARRIERS: Mapping[str, str] = {
     "airspeed_mps": "ARSP.Airspeed",
     "alpha_rad": "AOA.AOA",
-    "theta_rad": "ATT.Pitch, XKF1.Pitch or AHR2.Pitch",
+    "theta_rad": "ATT.Pitch, XKF1.Pitch, NKF1.Pitch or AHR2.Pitch",
     "pitch_rate_radps": "IMU.GyrY",
     "altitude_m": "POS.Alt, GPS.Alt or AHR2.Alt",
     "elevator_rad": "AETR.Elev or RCOU.Cn",
@@ -106,6 +107,7 @@ DATAFLASH_CARRIERS: Mapping[str, str] = {
 _FIELDS: Mapping[str, tuple[str, ...]] = {
     "ATT": ("Pitch",),
     "XKF1": ("Pitch",),
+    "NKF1": ("Pitch",),
     "AHR2": ("Pitch", "Alt"),
     "IMU": ("GyrY", "AccX", "AccZ"),
     "ARSP": ("Airspeed",),
@@ -417,7 +419,7 @@ def _channels(
     out = _Channels()
     first = _first_of
 
-    name = first(log, (("ATT", "Pitch"), ("XKF1", "Pitch"), ("AHR2", "Pitch")))
+    name = first(log, (("ATT", "Pitch"), ("XKF1", "Pitch"), ("NKF1", "Pitch"), ("AHR2", "Pitch")))
     if name:
         t, v = log.series(*name)
         out.add("theta_rad", (t, np.radians(v)), ".".join(name))
