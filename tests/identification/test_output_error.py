@@ -351,3 +351,36 @@ def test_bad_arguments_are_named(kwargs, match):
     arguments.update(kwargs)
     with pytest.raises(InputError, match=match):
         fit_output_error(Linear(x), arguments.pop("measured"), arguments.pop("theta0"), **arguments)
+
+
+class _Bowl:
+    """y = theta + 100 (theta - 1)^2 at every sample. From theta = 1 (y = 1) toward data
+    averaging 1.9, the Gauss-Newton step (+0.9, to y = 82.9) and its halves (y = 21.7 and 6.3)
+    all raise the cost; a Levenberg-Marquardt damped step (lambda = 10: +0.082, y = 1.75)
+    lowers it. The least-squares answer is the root of y = 1.9 on that side:
+    100 theta^2 - 199 theta + 98.1 = 0, theta = (199 + 19) / 200 = 1.09 (by hand)."""
+
+    parameter_names = ("theta",)
+    output_names = ("y",)
+
+    def outputs(self, theta):
+        t = float(theta[0])
+        return np.full((50, 1), t + 100.0 * (t - 1.0) ** 2)
+
+    def sensitivities(self, theta):
+        t = float(theta[0])
+        return self.outputs(theta), np.full((50, 1, 1), 1.0 + 200.0 * (t - 1.0))
+
+
+def test_a_step_that_only_damping_makes_good_is_found(monkeypatch):
+    measured = 1.9 + 0.01 * np.where(np.arange(50) % 2, 1.0, -1.0)[:, None]  # mean 1.9
+    result = fit_output_error(_Bowl(), measured, [1.0], tolerance=1e-10)
+    assert result.converged, result.reason
+    assert result.theta[0] == pytest.approx(1.09, abs=1e-7)
+    # without the damped steps (the full step and its halves only) the first step fails
+    import gffsim.identification.output_error as oe
+
+    undamped = oe._trial_steps
+    monkeypatch.setattr(oe, "_trial_steps", lambda *args: undamped(*args)[:3])
+    stuck = fit_output_error(_Bowl(), measured, [1.0], tolerance=1e-10)
+    assert not stuck.converged and "no step lowered the cost" in stuck.reason
