@@ -199,14 +199,27 @@ def first_non_finite(data: object, where: str = "") -> tuple[str, float] | None:
     return None
 
 
+def _column_map(
+    context: click.Context, parameter: click.Parameter, texts: tuple[str, ...]
+) -> dict[str, tuple[str, str | None]] | None:
+    """``--map`` entries parsed (:func:`gffsim.flightdata.csvfile.parse_column_map`), or None."""
+    if not texts:
+        return None
+    from gffsim.flightdata.csvfile import parse_column_map  # only when a map is given
+
+    return parse_column_map(texts)
+
+
 COLUMN_MAP_OPTION = click.option(
     "--map",
     "column_map",
     multiple=True,
     metavar="CHANNEL=COLUMN[:UNIT]",
+    callback=_column_map,
     help="For a CSV whose columns are not gffsim's: e.g. alpha_rad=AOA:deg (repeat).",
 )
-"""``--map``, the column map of a CSV that is not gffsim's (the identify commands')."""
+"""``--map``, the column map of a CSV that is not gffsim's (the identify commands'): the
+command receives it parsed, a dict channel -> (column, unit), or None."""
 
 
 def json_text(data: object, *, what: str = "the result") -> str:

@@ -281,7 +281,7 @@ def output_error(
     thrust_N: float | None,
     estimate_initial_state: bool,
     biases: str | None,
-    column_map: tuple[str, ...],
+    column_map: dict[str, tuple[str, str | None]] | None,
     rate_hz: float | None,
     max_iterations: int,
     update_name: str | None,
@@ -350,14 +350,9 @@ def output_error(
 
     check_estimate_names(names)  # before the file is read
 
-    column_mapping = None
-    if column_map:
-        from gffsim.flightdata.csvfile import parse_column_map
-
-        column_mapping = parse_column_map(column_map)
     flight = read_flight_data(
         data,
-        column_map=column_mapping,
+        column_map=column_map,
         aircraft=base,
         rate_hz=rate_hz,
         start_s=start_s,

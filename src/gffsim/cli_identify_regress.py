@@ -253,7 +253,7 @@ def regress(
     aircraft: str,
     start_s: float | None,
     end_s: float | None,
-    column_map: tuple[str, ...],
+    column_map: dict[str, tuple[str, str | None]] | None,
     thrust_N: float | None,
     first_sample_reference: bool,
     predict_path: str | None,
@@ -275,11 +275,6 @@ def regress(
     terms = parse_terms(regressors if regressors is not None else str(candidates), option)
     if start_s is not None and end_s is not None and end_s <= start_s:
         raise InputError(f"--to {end_s:g} s must be after --from {start_s:g} s")
-    mapping = None
-    if column_map:
-        from gffsim.flightdata.csvfile import parse_column_map
-
-        mapping = parse_column_map(column_map)
     if any(response in t.channels for t in terms):
         raise InputError(
             f"--response {shown(response)} is also among the regressors: a model of a "
@@ -291,7 +286,7 @@ def regress(
         return _prepared(
             path,
             needed=needed,
-            column_map=mapping,
+            column_map=column_map,
             aircraft_name=aircraft,
             thrust_N=thrust_N,
             start_s=start,

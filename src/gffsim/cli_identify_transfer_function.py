@@ -172,7 +172,7 @@ def transfer_function(
     frequency_step_hz: float,
     start_s: float | None,
     end_s: float | None,
-    column_map: tuple[str, ...],
+    column_map: dict[str, tuple[str, str | None]] | None,
     plot_path: str | None,
     as_json: bool,
 ) -> None:
@@ -197,17 +197,12 @@ def transfer_function(
         raise InputError(f"--to {end_s:g} s must be after --from {start_s:g} s")
     plan = OutputPlan(inputs=[data])
     figure = plan.figure("--plot", plot_path)
-    mapping = None
-    if column_map:
-        from gffsim.flightdata.csvfile import parse_column_map
-
-        mapping = parse_column_map(column_map)
     from gffsim.flightdata.read import read_flight_data
     from gffsim.identification.transfer_function import fit_transfer_function
 
     if input_name == output_name:
         raise InputError(f"--output {shown(output_name)} is the --input itself; give another")
-    flight = read_flight_data(data, column_map=mapping, start_s=start_s, end_s=end_s)
+    flight = read_flight_data(data, column_map=column_map, start_s=start_s, end_s=end_s)
     length_s = float(flight.time_s[-1] - flight.time_s[0])
     if length_s * low < 1.0:
         raise InputError(
