@@ -34,6 +34,7 @@ CORE = [
     "aircraft/model",
     "dynamics/longitudinal",
     "dynamics/kernel",
+    "dynamics/tables",
     "integrator",
     "batch",
     "_numba",

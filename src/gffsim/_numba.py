@@ -39,6 +39,10 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.dynamics.kernel", "_turned", False),
     ("gffsim.dynamics.kernel", "angles_near", False),
     ("gffsim.dynamics.kernel", "_flow_with", False),
+    ("gffsim.dynamics.tables", "hermite", False),
+    ("gffsim.dynamics.tables", "tabulated_one", False),
+    ("gffsim.dynamics.kernel", "_linear_coefficients", False),
+    ("gffsim.dynamics.kernel", "coefficients", False),
     ("gffsim.dynamics.kernel", "body_loads", False),
     ("gffsim.dynamics.kernel", "_rigid_rates_with", False),
     ("gffsim.dynamics.kernel", "rigid_rates_from_loads", False),
@@ -63,6 +67,9 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
 )
+
+# functions whose NumPy form is not numba's: the compiled copy is made from this twin instead
+_COMPILED_FROM = {"coefficients": "_coefficients_one"}
 
 
 @cache
@@ -100,12 +107,13 @@ def compiled() -> types.SimpleNamespace:
     import numba
 
     from gffsim import actuators, atmosphere, integrator, propulsion
-    from gffsim.dynamics import kernel
+    from gffsim.dynamics import kernel, tables
 
     modules = {
         "gffsim.actuators": actuators,
         "gffsim.propulsion": propulsion,
         "gffsim.atmosphere": atmosphere,
+        "gffsim.dynamics.tables": tables,
         "gffsim.dynamics.kernel": kernel,
         "gffsim.integrator": integrator,
     }
@@ -115,7 +123,8 @@ def compiled() -> types.SimpleNamespace:
     }
     dispatchers: dict[str, Any] = {}
     for module_name, function_name, parallel in _FUNCTIONS:
-        original = getattr(modules[module_name], function_name)
+        source = _COMPILED_FROM.get(function_name, function_name)
+        original = getattr(modules[module_name], source)
         clone = types.FunctionType(
             original.__code__,
             namespaces[module_name],

@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from gffsim.aircraft.model import AeroDerivatives, Aircraft, stack_aircraft
+from gffsim.aircraft.model import AeroDerivatives, AeroTables, Aircraft, stack_aircraft
 
 if TYPE_CHECKING:
     from gffsim.aircraft.files import (
@@ -28,6 +28,7 @@ _FROM_FILES = frozenset(
 __all__ = [
     "BUILTIN_AIRCRAFT",
     "AeroDerivatives",
+    "AeroTables",
     "Aircraft",
     "aircraft_to_data",
     "load_aircraft",

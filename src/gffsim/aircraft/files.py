@@ -27,7 +27,7 @@ from pydantic import (
 )
 
 from gffsim.actuators import Actuator
-from gffsim.aircraft.model import AeroDerivatives, Aircraft, ElevatorCalibration
+from gffsim.aircraft.model import AeroDerivatives, AeroTables, Aircraft, ElevatorCalibration
 from gffsim.atmosphere import MAX_ALTITUDE_M, MIN_ALTITUDE_M
 from gffsim.errors import GffsimWarning, InputError, ModelFileError, shown
 from gffsim.fileio import atomic_text_writer
@@ -117,6 +117,143 @@ ELEVATOR_POWER_MIN_PER_RAD = 1e-3
 """Smallest |Cm_delta_e| accepted [1/rad]: below it no elevator deflection could trim."""
 
 
+_DEFLECTION_RANGE = Range(-90.0, 90.0, "deg")
+
+
+def _each_in(limits: Range) -> AfterValidator:
+    def check(values: list[float]) -> list[float]:
+        for value in values:
+            limits._check(value)
+        return values
+
+    return AfterValidator(check)
+
+
+def _each_row_in(limits: Range) -> AfterValidator:
+    def check(rows: list[list[float]]) -> list[list[float]]:
+        for row in rows:
+            for value in row:
+                limits._check(value)
+        return rows
+
+    return AfterValidator(check)
+
+
+# [aerodynamics.tables]: coefficients against alpha (wind-tunnel curves), valid through the stall
+TABLE_ALPHA_RANGE = Range(-90.0, 90.0, "deg")
+TABLE_COEFFICIENT_RANGE = Range(-10.0, 10.0)
+"""Tabulated C_L, C_D and C_m accepted [-] (a flat plate normal to the flow has C_D near 2)."""
+TABLE_POINTS = (4, 200)
+"""Alpha knots of a table: at least 4 (a cubic per interval needs neighbours), at most 200."""
+ELEVATOR_TABLE_POINTS = (2, 41)
+_TableAlpha = NewType("_TableAlpha", float)
+_TableValue = NewType("_TableValue", float)
+_TableElevator = NewType("_TableElevator", float)
+_TABLE_COEFFICIENTS = ("CL", "CD", "Cm")
+
+
+def _strictly_increasing(name: str, values: list[float]) -> None:
+    for k, (a, b) in enumerate(itertools.pairwise(values)):
+        if b <= a:
+            raise ValueError(
+                f"{name} must be strictly increasing: value {k + 2} ({b:g}) does not exceed "
+                f"value {k + 1} ({a:g})"
+            )
+
+
+class _TablesSection(_Section):
+    alpha_deg: Annotated[
+        list[_TableAlpha],
+        Field(min_length=TABLE_POINTS[0], max_length=TABLE_POINTS[1]),
+        _each_in(TABLE_ALPHA_RANGE),
+    ] = Field(description="angle-of-attack knots of the tables, strictly increasing")
+    CL: Annotated[list[_TableValue], _each_in(TABLE_COEFFICIENT_RANGE)] | None = Field(
+        default=None, description="lift coefficient at each alpha; replaces CL0 + CL_alpha alpha"
+    )
+    CD: Annotated[list[_TableValue], _each_in(TABLE_COEFFICIENT_RANGE)] | None = Field(
+        default=None,
+        description="drag coefficient at each alpha; replaces CD0 + CL^2/(pi e AR) "
+        "(without it the polar uses the tabulated CL)",
+    )
+    Cm: Annotated[list[_TableValue], _each_in(TABLE_COEFFICIENT_RANGE)] | None = Field(
+        default=None,
+        description="pitching moment at each alpha, elevator neutral; replaces Cm0 + "
+        "Cm_alpha alpha (the elevator and Cm_q terms stay)",
+    )
+    elevator_deg: (
+        Annotated[
+            list[_TableElevator],
+            Field(min_length=ELEVATOR_TABLE_POINTS[0], max_length=ELEVATOR_TABLE_POINTS[1]),
+            _each_in(_DEFLECTION_RANGE),
+        ]
+        | None
+    ) = Field(
+        default=None,
+        description="elevator knots of Cm_elevator, strictly increasing, covering the "
+        "elevator limits",
+    )
+    Cm_elevator: (
+        Annotated[list[list[_TableValue]], _each_row_in(TABLE_COEFFICIENT_RANGE)] | None
+    ) = Field(
+        default=None,
+        description="pitching moment C_m(alpha, elevator): one row per alpha, one value per "
+        "elevator_deg; replaces Cm0 + Cm_alpha alpha + Cm_delta_e elevator (not with Cm)",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> Self:
+        _strictly_increasing("alpha_deg", self.alpha_deg)
+        count = len(self.alpha_deg)
+        for name in _TABLE_COEFFICIENTS:
+            values = getattr(self, name)
+            if values is not None and len(values) != count:
+                raise ValueError(
+                    f"{name} has {len(values)} values, alpha_deg has {count}; give one per alpha"
+                )
+        if self.CD is not None and min(self.CD) < 0:
+            raise ValueError(f"CD must not be negative (lowest {min(self.CD):g})")
+        if (self.elevator_deg is None) != (self.Cm_elevator is None):
+            raise ValueError("elevator_deg and Cm_elevator go together: give both or neither")
+        if self.Cm_elevator is not None and self.elevator_deg is not None:
+            if self.Cm is not None:
+                raise ValueError("give Cm or Cm_elevator, not both (Cm_elevator includes Cm)")
+            _strictly_increasing("elevator_deg", self.elevator_deg)
+            if len(self.Cm_elevator) != count:
+                raise ValueError(
+                    f"Cm_elevator has {len(self.Cm_elevator)} rows, alpha_deg has {count}; "
+                    "give one row per alpha"
+                )
+            for k, row in enumerate(self.Cm_elevator, start=1):
+                if len(row) != len(self.elevator_deg):
+                    raise ValueError(
+                        f"Cm_elevator row {k} has {len(row)} values, elevator_deg has "
+                        f"{len(self.elevator_deg)}; give one per elevator"
+                    )
+        if all(getattr(self, n) is None for n in (*_TABLE_COEFFICIENTS, "Cm_elevator")):
+            raise ValueError("give at least one of CL, CD, Cm and Cm_elevator")
+        return self
+
+    def to_tables(self) -> AeroTables:
+        def rad(values: list[float] | None) -> tuple[float, ...] | None:
+            return None if values is None else tuple(math.radians(v) for v in values)
+
+        def numbers(values: list[float] | None) -> tuple[float, ...] | None:
+            return None if values is None else tuple(float(v) for v in values)
+
+        return AeroTables(
+            alpha_rad=tuple(math.radians(v) for v in self.alpha_deg),
+            lift=numbers(self.CL),
+            drag=numbers(self.CD),
+            pitching_moment=numbers(self.Cm),
+            elevator_rad=rad(self.elevator_deg),
+            pitching_moment_elevator=(
+                None
+                if self.Cm_elevator is None
+                else tuple(tuple(float(v) for v in row) for row in self.Cm_elevator)
+            ),
+        )
+
+
 class _AerodynamicsSection(_Section):
     CD0: Annotated[float, Range(0.0, 1.0)] = Field(description="zero-lift drag coefficient")
     oswald_efficiency: Annotated[float, Range(0.1, 1.5)] = Field(
@@ -144,6 +281,7 @@ class _AerodynamicsSection(_Section):
     alpha_max_deg: Annotated[float, Range(-90.0, 90.0, "deg")] = Field(
         description="highest alpha of the model's validity"
     )
+    tables: _TablesSection | None = None
 
     @model_validator(mode="after")
     def _check(self) -> Self:
@@ -312,13 +450,22 @@ _SensorsSection = create_model(
 # [calibration.elevator]: the servo pulse width to elevator deflection table of a flight log
 PWM_RANGE = Range(500.0, 2500.0, "us")
 """Servo pulse widths accepted [us]: every RC servo protocol lies inside 500-2500 us."""
-_DEFLECTION_RANGE = Range(-90.0, 90.0, "deg")
 _CALIBRATION_POINTS = (2, 64)
 _LIST_BOUNDS = {  # what fields_markdown says of the list fields
     "pwm_us": f"{_CALIBRATION_POINTS[0]} to {_CALIBRATION_POINTS[1]} values, each "
     f"{PWM_RANGE.text(unit=False)}",
     "deflection_deg": f"as many values as pwm_us, each {_DEFLECTION_RANGE.text(unit=False)}",
+    "alpha_deg": f"{TABLE_POINTS[0]} to {TABLE_POINTS[1]} values, each "
+    f"{TABLE_ALPHA_RANGE.text(unit=False)}",
+    "CL": f"one per alpha_deg, each {TABLE_COEFFICIENT_RANGE.text(unit=False)}",
+    "CD": f"one per alpha_deg, each 0 to {TABLE_COEFFICIENT_RANGE.high:g}",
+    "Cm": f"one per alpha_deg, each {TABLE_COEFFICIENT_RANGE.text(unit=False)}",
+    "elevator_deg": f"{ELEVATOR_TABLE_POINTS[0]} to {ELEVATOR_TABLE_POINTS[1]} values, each "
+    f"{_DEFLECTION_RANGE.text(unit=False)}",
+    "Cm_elevator": f"one row per alpha_deg, one value per elevator_deg, each "
+    f"{TABLE_COEFFICIENT_RANGE.text(unit=False)}",
 }
+_LIST_UNITS = {"pwm_us": "us", "deflection_deg": "deg", "alpha_deg": "deg", "elevator_deg": "deg"}
 _RCOU_CHANNEL = (
     r"^(RCOU\.C([1-9]|[12][0-9]|3[0-2])"  # ArduPilot servo output n
     r"|actuator_outputs(\[[0-3]\])?\.output\[([0-9]|1[0-5])\])$"  # PX4 output (instance)
@@ -327,15 +474,6 @@ _RCOU_CHANNEL = (
 # as one field; each element is checked against its range by _each_in
 _PulseWidth = NewType("_PulseWidth", float)
 _Deflection = NewType("_Deflection", float)
-
-
-def _each_in(limits: Range) -> AfterValidator:
-    def check(values: list[float]) -> list[float]:
-        for value in values:
-            limits._check(value)
-        return values
-
-    return AfterValidator(check)
 
 
 class _ElevatorCalibrationSection(_Section):
@@ -459,6 +597,9 @@ class AircraftFile(_Section):
                 f"geometry.span_m; the plausible range is {GYRATION_SPAN_RANGE.text()} times "
                 "the span"
             )
+        tables = self.aerodynamics.tables
+        if tables is not None:
+            self._check_tables(tables)
         thrust = self.propulsion
         if self.engine is not None and thrust.thrust_idle_N >= thrust.thrust_max_N:
             raise ValueError(
@@ -467,9 +608,35 @@ class AircraftFile(_Section):
             )
         return self
 
+    def _check_tables(self, tables: _TablesSection) -> None:
+        a = self.aerodynamics
+        low, high = tables.alpha_deg[0], tables.alpha_deg[-1]
+        if a.alpha_min_deg < low or a.alpha_max_deg > high:
+            raise ValueError(
+                f"aerodynamics.alpha_min_deg to alpha_max_deg ({a.alpha_min_deg:g} to "
+                f"{a.alpha_max_deg:g} deg) must lie inside the tables' alpha_deg range ({low:g} "
+                f"to {high:g} deg), which is the range flown"
+            )
+        if tables.elevator_deg is not None:
+            c = self.controls
+            if c.elevator_min_deg < tables.elevator_deg[0] or (
+                c.elevator_max_deg > tables.elevator_deg[-1]
+            ):
+                raise ValueError(
+                    f"aerodynamics.tables.elevator_deg ({tables.elevator_deg[0]:g} to "
+                    f"{tables.elevator_deg[-1]:g} deg) must cover the elevator limits "
+                    f"({c.elevator_min_deg:g} to {c.elevator_max_deg:g} deg)"
+                )
+
     def to_aircraft(self) -> Aircraft:
         """The validated file as an :class:`Aircraft` in SI units and radians."""
         a = self.aerodynamics
+        # with tables, the range flown is the tables' (the linear fields keep their own)
+        alpha_range_deg = (
+            (a.alpha_min_deg, a.alpha_max_deg)
+            if a.tables is None
+            else (a.tables.alpha_deg[0], a.tables.alpha_deg[-1])
+        )
         return Aircraft(
             name=self.aircraft.name,
             description=self.aircraft.description,
@@ -493,8 +660,8 @@ class AircraftFile(_Section):
             thrust_offset_z_m=self.propulsion.thrust_offset_z_m,
             elevator_min_rad=math.radians(self.controls.elevator_min_deg),
             elevator_max_rad=math.radians(self.controls.elevator_max_deg),
-            alpha_min_rad=math.radians(a.alpha_min_deg),
-            alpha_max_rad=math.radians(a.alpha_max_deg),
+            alpha_min_rad=math.radians(alpha_range_deg[0]),
+            alpha_max_rad=math.radians(alpha_range_deg[1]),
             scale=self.similarity.scale if self.similarity else None,
             full_scale_name=self.similarity.full_scale_name if self.similarity else "",
             cruise_altitude_m=self.similarity.cruise_altitude_m if self.similarity else None,
@@ -503,6 +670,7 @@ class AircraftFile(_Section):
             sensors=self.sensors.to_sensors() if self.sensors else (),
             sources=dict(self.sources),
             elevator_calibration=self._elevator_calibration(),
+            aero_tables=None if a.tables is None else a.tables.to_tables(),
         )
 
     def _elevator_calibration(self) -> ElevatorCalibration | None:
@@ -565,7 +733,7 @@ def fields_markdown() -> str:
             bounds = "text"
         if item.range is None and name in _LIST_BOUNDS:
             bounds = _LIST_BOUNDS[name]
-            unit = {"pwm_us": "us", "deflection_deg": "deg"}[name]
+            unit = _LIST_UNITS.get(name, "")
         meaning = item.description.replace("|", "\\|")  # a bar would end the cell
         lines.append(f"| {label} | `{name}` | {unit} | {meaning} | {bounds} |")
     lines.append(
@@ -820,7 +988,26 @@ def aircraft_to_data(aircraft: Aircraft) -> dict[str, Any]:
         if calibration.channel is not None:
             elevator["channel"] = calibration.channel
         tables["calibration"] = {"elevator": elevator}
+    if aircraft.aero_tables is not None:
+        aero = tables["aerodynamics"]
+        aero["tables"] = _tables_to_data(aircraft.aero_tables)
+        # the file's rule: the linear fields' alpha range lies inside the tables'
+        low, high = aero["tables"]["alpha_deg"][0], aero["tables"]["alpha_deg"][-1]
+        aero["alpha_min_deg"] = max(low, min(aero["alpha_min_deg"], high))
+        aero["alpha_max_deg"] = min(high, max(aero["alpha_max_deg"], low))
     return tables
+
+
+def _tables_to_data(t: AeroTables) -> dict[str, Any]:
+    """``[aerodynamics.tables]`` of a model file from :class:`AeroTables` (degrees)."""
+    data: dict[str, Any] = {"alpha_deg": [math.degrees(v) for v in t.alpha_rad]}
+    for name, values in (("CL", t.lift), ("CD", t.drag), ("Cm", t.pitching_moment)):
+        if values is not None:
+            data[name] = [float(v) for v in values]
+    if t.elevator_rad is not None and t.pitching_moment_elevator is not None:
+        data["elevator_deg"] = [math.degrees(v) for v in t.elevator_rad]
+        data["Cm_elevator"] = [[float(v) for v in row] for row in t.pitching_moment_elevator]
+    return data
 
 
 def write_aircraft(

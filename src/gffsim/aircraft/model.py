@@ -20,7 +20,7 @@ if TYPE_CHECKING:  # annotations only: the core imports no more than it uses
     from gffsim.propulsion import Engine
     from gffsim.sensors import Sensor
 
-__all__ = ["AeroDerivatives", "Aircraft", "ElevatorCalibration", "stack_aircraft"]
+__all__ = ["AeroDerivatives", "AeroTables", "Aircraft", "ElevatorCalibration", "stack_aircraft"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,50 @@ class AeroDerivatives:
     cm_alpha_per_rad: float
     cm_q_per_rad: float
     cm_delta_e_per_rad: float
+
+
+@dataclass(frozen=True)
+class AeroTables:
+    """Aerodynamic coefficients tabulated against alpha, valid through the stall.
+
+    ``[aerodynamics.tables]`` of the model file (wind-tunnel curves, for instance). Each table
+    given replaces its linear expression of COB-2021-1010 eqs 17-19; the pitch damping C_m_q
+    stays linear. Between the alpha knots the tables are interpolated by monotone piecewise
+    cubic Hermite polynomials (PCHIP, Fritsch & Carlson 1980), between elevator columns
+    linearly. Outside the alpha knots the model is not valid.
+
+    Attributes
+    ----------
+    alpha_rad
+        Angle-of-attack knots [rad], strictly increasing, at least 4.
+    lift
+        C_L at the knots [-]; replaces C_L0 + C_L_alpha alpha (eq 18). None: linear.
+    drag
+        C_D at the knots [-]; replaces C_D0 + C_L^2 / (pi e AR) (eq 17). None: the polar,
+        with the tabulated C_L when there is one.
+    pitching_moment
+        C_m at the knots [-], without the elevator and damping terms; replaces
+        C_m0 + C_m_alpha alpha (eq 19). None: linear (or :attr:`pitching_moment_elevator`).
+    elevator_rad
+        Elevator knots of :attr:`pitching_moment_elevator` [rad], strictly increasing.
+    pitching_moment_elevator
+        C_m(alpha, delta_e) [-], one row per alpha knot and one column per elevator knot;
+        replaces C_m0 + C_m_alpha alpha + C_m_delta_e delta_e.
+    """
+
+    alpha_rad: tuple[float, ...]
+    lift: tuple[float, ...] | None = None
+    drag: tuple[float, ...] | None = None
+    pitching_moment: tuple[float, ...] | None = None
+    elevator_rad: tuple[float, ...] | None = None
+    pitching_moment_elevator: tuple[tuple[float, ...], ...] | None = None
+
+    @property
+    def axes(self) -> tuple[str, ...]:
+        """The names of the tables given, from ``lift``, ``drag``, ``pitching_moment`` and
+        ``pitching_moment_elevator``."""
+        names = ("lift", "drag", "pitching_moment", "pitching_moment_elevator")
+        return tuple(n for n in names if getattr(self, n) is not None)
 
 
 @dataclass(frozen=True)
@@ -152,6 +196,10 @@ class Aircraft:
     elevator_calibration
         The elevator servo's pulse width to deflection table (``[calibration.elevator]``),
         used to read the elevator from a flight log; None when the file has none.
+    aero_tables
+        Tabulated coefficients (``[aerodynamics.tables]``) flown in place of the linear
+        expressions they replace; None for a linear-derivative aircraft. With tables, the
+        alpha range of validity is the tables' alpha range.
     """
 
     name: str
@@ -177,6 +225,7 @@ class Aircraft:
     sensors: tuple[Sensor, ...] = ()
     sources: Mapping[str, str] = field(default_factory=dict, repr=False)
     elevator_calibration: ElevatorCalibration | None = field(default=None, repr=False)
+    aero_tables: AeroTables | None = field(default=None, repr=False)
 
     @property
     def aspect_ratio(self) -> float:
@@ -192,7 +241,9 @@ class Aircraft:
         """A copy with some fields changed.
 
         Keys that name an :class:`AeroDerivatives` field (``cd0``, ``cm_q_per_rad``, ...) change
-        the derivative; the others change the aircraft itself.
+        the derivative; the others change the aircraft itself. New ``aero_tables`` bring their
+        alpha range as the range of validity, unless ``alpha_min_rad`` or ``alpha_max_rad`` is
+        given too.
 
         Parameters
         ----------
@@ -209,6 +260,10 @@ class Aircraft:
         own_changes = {k: v for k, v in changes.items() if k not in aero_names}
         if aero_changes:
             own_changes["aero"] = dataclasses.replace(self.aero, **aero_changes)
+        tables = changes.get("aero_tables")
+        if tables is not None:
+            own_changes.setdefault("alpha_min_rad", tables.alpha_rad[0])
+            own_changes.setdefault("alpha_max_rad", tables.alpha_rad[-1])
         return dataclasses.replace(self, **own_changes)
 
     def throttle_for_thrust(self, thrust_N: float) -> float:
@@ -245,7 +300,7 @@ class Aircraft:
 
 
 # hardware a batch shares: stack_aircraft refuses aircraft whose hardware differs
-_SHARED_SUBSYSTEMS = ("engine", "actuator", "sensors")
+_SHARED_SUBSYSTEMS = ("engine", "actuator", "sensors", "aero_tables")
 
 
 def _stack_numeric(objects: Sequence[Any]) -> dict[str, Any]:

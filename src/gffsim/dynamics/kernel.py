@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from gffsim.actuators import servo_rate
 from gffsim.atmosphere import GRAVITY_MPS2, _density_expansion
+from gffsim.dynamics.tables import pack, tabulated, tabulated_one
 from gffsim.propulsion import fuel_flow, spool_rate
 
 if TYPE_CHECKING:
@@ -48,6 +49,7 @@ __all__ = [
     "VEHICLE_STATES",
     "air_relative",
     "applied",
+    "coefficients",
     "kernel_parameters",
     "limit_margins",
     "local_density",
@@ -121,6 +123,9 @@ PARAMETER_LAYOUT: tuple[str, ...] = (
     P_FUEL_MAX,
     P_FUEL_CAPACITY,
 ) = range(len(PARAMETER_LAYOUT))
+P_TABLES = len(PARAMETER_LAYOUT)
+"""Where the block of tabulated coefficients starts (:mod:`gffsim.dynamics.tables`): its
+first entry is the number of alpha knots, 0 for a linear-derivative aircraft."""
 VEHICLE_STATES = 9
 """The vehicle state: the six rigid-body states, the servo's elevator position [rad], the
 spool's thrust [N] and the fuel burned [kg]. Without a servo, an engine or fuel burn, those
@@ -172,7 +177,11 @@ ALPHA_TOLERANCE_RAD = 1e-9  # or exactly on an alpha limit
 
 
 def kernel_parameters(aircraft: Aircraft) -> NDArray[np.float64]:
-    """The kernel's parameter rows of an aircraft or a stacked batch, shape ``(N, 27)``.
+    """The kernel's parameter rows of an aircraft or a stacked batch, shape ``(N, P)``.
+
+    The first 27 columns are :data:`PARAMETER_LAYOUT`; the rest, from :data:`P_TABLES`, is the
+    block of tabulated coefficients (:func:`gffsim.dynamics.tables.pack`; 6 entries for an
+    aircraft without tables), the same in every row.
 
     Parameters
     ----------
@@ -192,7 +201,8 @@ def kernel_parameters(aircraft: Aircraft) -> NDArray[np.float64]:
 
 
 def parameter_values(aircraft: Aircraft) -> list[Any]:
-    """The values of :data:`PARAMETER_LAYOUT` for an aircraft (floats or arrays).
+    """The values of :data:`PARAMETER_LAYOUT` for an aircraft (floats or arrays), then the
+    block of tabulated coefficients from :data:`P_TABLES` (floats).
 
     The servo's and engine's figures are NaN for an aircraft without them (never read then).
 
@@ -216,6 +226,7 @@ def parameter_values(aircraft: Aircraft) -> list[Any]:
             values.append(getattr(aircraft.aero, name))
         else:
             values.append(getattr(aircraft, name))
+    values.extend(float(v) for v in pack(aircraft.aero_tables))
     return values
 
 
@@ -271,19 +282,81 @@ def body_loads(
     """
     air_speed, air_alpha, cos_air, sin_air = air[0], air[1], air[2], air[3]
     qs = 0.5 * density_kgpm3 * air_speed * air_speed * p[P_AREA]  # eq 15
-    cl = p[P_CL0] + p[P_CL_ALPHA] * air_alpha  # eq 18
-    cd = p[P_CD0] + p[P_INDUCED] * cl * cl  # eq 17
-    cm = (  # eq 19, with the damping term D of eq 16 folded in
-        p[P_CM0]
-        + p[P_CM_ALPHA] * air_alpha
-        + p[P_CM_DE] * elevator_rad
-        + 0.5 * p[P_CHORD] * p[P_CM_Q] * z[3] / air_speed
-    )
+    cl, cd, cm_static = coefficients(air_alpha, elevator_rad, p)
+    cm = cm_static + 0.5 * p[P_CHORD] * p[P_CM_Q] * z[3] / air_speed  # D of eq 16 folded in
     lift, drag = qs * cl, qs * cd
     force_x = thrust_N + lift * sin_air - drag * cos_air
     force_z = -lift * cos_air - drag * sin_air
     moment = qs * p[P_CHORD] * cm + thrust_N * p[P_THRUST_Z]  # eq 12
     return force_x, force_z, moment
+
+
+def _linear_coefficients(alpha_rad: Any, elevator_rad: Any, p: Any) -> Any:
+    """C_L (eq 18), C_D (eq 17) and C_m without pitch damping (eq 19) of the derivatives."""
+    cl = p[P_CL0] + p[P_CL_ALPHA] * alpha_rad  # eq 18
+    cd = p[P_CD0] + p[P_INDUCED] * cl * cl  # eq 17
+    cm = p[P_CM0] + p[P_CM_ALPHA] * alpha_rad + p[P_CM_DE] * elevator_rad  # eq 19
+    return cl, cd, cm
+
+
+def coefficients(alpha_rad: Any, elevator_rad: Any, p: Any) -> Any:
+    """C_L, C_D and C_m without the pitch damping, from the derivatives or the tables.
+
+    A tabulated coefficient replaces its linear expression: C_L that of eq 18, C_D the polar of
+    eq 17 (which otherwise uses the tabulated C_L), C_m(alpha) C_m0 + C_m_alpha alpha (the
+    elevator term stays), C_m(alpha, delta_e) the whole of eq 19 but the damping. This is the
+    NumPy form; numba compiles :func:`_coefficients_one` in its place.
+
+    Parameters
+    ----------
+    alpha_rad
+        Air-relative angle of attack [rad].
+    elevator_rad
+        Elevator deflection [rad].
+    p
+        Parameters with the table block (:func:`kernel_parameters`), in any layout the NumPy
+        path uses (a row, its transpose over aircraft, or a tuple).
+
+    Returns
+    -------
+    tuple
+        C_L, C_D, C_m [-].
+    """
+    cl, cd, cm = _linear_coefficients(alpha_rad, elevator_rad, p)
+    if float(np.ravel(p[P_TABLES])[0]) == 0.0:
+        return cl, cd, cm
+    block = np.asarray(p[P_TABLES:], dtype=float)
+    if block.ndim == 2:  # the transposed rows of a batch: the block is the same in each
+        block = block[:, 0]
+    has_lift, cl_table, has_drag, cd_table, has_moment, cm_table = tabulated(
+        block, alpha_rad, elevator_rad
+    )
+    if has_lift:
+        cl = cl_table
+    cd = cd_table if has_drag else p[P_CD0] + p[P_INDUCED] * cl * cl  # eq 17 on the table's C_L
+    if has_moment == 1.0:
+        cm = cm_table + p[P_CM_DE] * elevator_rad
+    elif has_moment == 2.0:
+        cm = cm_table
+    return cl, cd, cm
+
+
+def _coefficients_one(alpha_rad: Any, elevator_rad: Any, p: Any) -> Any:
+    """:func:`coefficients` for one aircraft (a parameter row), as numba compiles it."""
+    cl, cd, cm = _linear_coefficients(alpha_rad, elevator_rad, p)
+    if p[P_TABLES] == 0.0:
+        return cl, cd, cm
+    has_lift, cl_table, has_drag, cd_table, has_moment, cm_table = tabulated_one(
+        p[P_TABLES:], alpha_rad, elevator_rad
+    )
+    if has_lift > 0.0:
+        cl = cl_table
+    cd = cd_table if has_drag > 0.0 else p[P_CD0] + p[P_INDUCED] * cl * cl
+    if has_moment == 1.0:
+        cm = cm_table + p[P_CM_DE] * elevator_rad
+    elif has_moment == 2.0:
+        cm = cm_table
+    return cl, cd, cm
 
 
 def rigid_rates(
