@@ -18,6 +18,7 @@ import numpy as np
 
 from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
 from gffsim.errors import InputError, shown
+from gffsim.windtunnel.aerotables import DEFAULT_ALPHA_BIN_RAD
 from gffsim.windtunnel.blockage import solid_blockage_of
 from gffsim.windtunnel.files import (
     BUILTIN_MODELS,
@@ -122,6 +123,52 @@ def _aircraft_label(aircraft_name: str) -> str:
     return f"model file {shown(Path(aircraft_name).name)}"
 
 
+def _checked_tunnel_model(result: TunnelResult, aspect_ratio: float, bin_width_rad: float) -> Any:
+    """The tables and fits for the model file, refused in one line if they cannot be written."""
+    from gffsim.windtunnel.aerotables import MAX_TABLE_POINTS, MIN_TABLE_POINTS, tunnel_aero_model
+
+    source = shown(result.reduced.source)
+    model = tunnel_aero_model(result.reduced, result.analysis, aspect_ratio, bin_width_rad)
+    count, width_deg = model.alpha_rad.size, math.degrees(bin_width_rad)
+    if count < MIN_TABLE_POINTS:
+        raise InputError(
+            f"{source}: runs {', '.join(model.runs)} give {count} distinct alphas (within "
+            f"--alpha-bin {width_deg:g} deg); a model-file table needs at least "
+            f"{MIN_TABLE_POINTS}; no model file is written"
+        )
+    if count > MAX_TABLE_POINTS:
+        raise InputError(
+            f"{source}: runs {', '.join(model.runs)} give {count} distinct alphas (within "
+            f"--alpha-bin {width_deg:g} deg); a model-file table holds at most "
+            f"{MAX_TABLE_POINTS}: give a wider --alpha-bin; no model file is written"
+        )
+    tables = {"C_L": model.lift, "C_D": model.drag, "C_m": model.pitching_moment}
+    for name, values in {"alpha": model.alpha_rad, **tables}.items():
+        if values is not None and not np.all(np.isfinite(values)):
+            raise InputError(
+                f"{source}: the averaged {name} table is not finite; no model file is written"
+            )
+    if model.drag is not None and float(np.min(model.drag)) < 0.0:
+        raise InputError(
+            f"{source}: the averaged C_D is negative at alpha "
+            f"{math.degrees(float(model.alpha_rad[np.argmin(model.drag)])):.2f} deg; check "
+            "the axial force and its tare; no model file is written"
+        )
+    k = model.induced_drag_factor
+    if k is not None and not k.value > 0.0:
+        raise InputError(
+            f"{source}: the drag polar over the linear range gives k = {k.value:.3g} <= 0 "
+            "(C_D does not rise with C_L^2), so no Oswald factor; no model file is written"
+        )
+    return model
+
+
+def _interval(low: float, high: float, digits: int) -> str:
+    """``95 % CI low to high``; an infinite upper bound is "unbounded"."""
+    top = f"{high:.{digits}f}" if math.isfinite(high) else "unbounded"
+    return f"95 % CI {low:.{digits}f} to {top}"
+
+
 def _updated_aircraft(
     result: TunnelResult,
     aircraft: Any,
@@ -130,8 +177,11 @@ def _updated_aircraft(
     new_name: str,
     flight_airspeed_mps: float,
     flight_altitude_m: float,
+    bin_width_rad: float,
 ) -> tuple[Any, str]:
-    """The aircraft with the tunnel's CL0 and CL_alpha and its file header, checked, not written."""
+    """The aircraft with the tunnel's tables and linear-range derivatives, and its file header,
+    checked, not written."""
+    from gffsim.aircraft import AeroTables
     from gffsim.aircraft.files import aircraft_to_data, parse_aircraft
 
     fit, analysis = result.analysis.recommended, result.analysis
@@ -156,40 +206,138 @@ def _updated_aircraft(
             f"--update-aircraft: the flight Reynolds number of {base_label} is not finite "
             "(check its mean_chord_m, --flight-airspeed and --flight-altitude)"
         )
-    runs = ", ".join(analysis.runs_in_recommended)
+    model = _checked_tunnel_model(result, aircraft.aspect_ratio, bin_width_rad)
+    runs = ", ".join(model.runs)
     offset = ", ".join(analysis.repeatability.offset_runs) or "none"
     off = [n for n in CORRECTIONS if not getattr(result.reduced.corrections, n.replace("-", "_"))]
+    linear_deg = math.degrees(analysis.alpha_linear_max_rad)
+    test = f"tunnel {result.tunnel.name}, model {result.model.name}"
     where = (
-        f"wind tunnel: {data_label}, tunnel {result.tunnel.name}, model {result.model.name}, "
-        f"runs {runs} (offset runs left out: {offset}), alpha <= "
-        f"{math.degrees(analysis.alpha_linear_max_rad):.1f} deg, Re {re_test:.3g} "
-        f"(flight {re_flight:.3g})"
+        f"wind tunnel: {data_label}, {test}, runs {runs} (offset runs left out: {offset}), "
+        f"alpha <= {linear_deg:.1f} deg, Re {re_test:.3g} (flight {re_flight:.3g})"
+    )
+    x_ref = result.model.reference_x_over_chord
+    reference = (
+        f"the test model's moment reference point, {x_ref:g} of the mean chord aft of its "
+        "leading edge"
+        if x_ref is not None
+        else "the test model's moment reference point (its position on the chord not given)"
+    )
+    cg = (
+        f"moments about {reference}, taken as the aircraft's centre of gravity (the model file "
+        "holds no c.g. position, and no transfer is made)"
+    )
+    lo_deg, hi_deg = (math.degrees(float(model.alpha_rad[i])) for i in (0, -1))
+    bin_deg = math.degrees(model.bin_width_rad)
+    table_where = (
+        f"wind tunnel: {data_label}, {test}, corrected points of runs {runs} (offset runs left "
+        f"out: {offset}), {model.alpha_rad.size} alphas from {lo_deg:.3f} to {hi_deg:.3f} deg: "
+        f"the points whose corrected alphas lie within {bin_deg:g} deg of each other are "
+        "averaged (arithmetic mean of alpha and coefficient)"
     )
     sources = dict(aircraft.sources)
     sources["aerodynamics.CL0"] = (
         f"{where}; 95 % CI {ci_0[0]:+.4f} to {ci_0[1]:+.4f} ({fit.interval_basis})"
     )
     sources["aerodynamics.CL_alpha_per_rad"] = f"{where}; 95 % CI {ci_a[0]:.4f} to {ci_a[1]:.4f}"
+    sources["aerodynamics.tables.alpha_deg"] = table_where
+    sources["aerodynamics.tables.CL"] = (
+        f"{table_where}; C_L,max {model.cl_max:.4f} at {math.degrees(model.alpha_cl_max_rad):.2f} "
+        "deg" + ("" if model.stall_reached else " (the last point: stall not reached)")
+    )
+    changes: dict[str, Any] = {}
+    transferred = ["CL0", "CL_alpha"]
+    lines: list[str] = []
+    polar = "drag polar C_D = C_D0 + k C_L^2, least squares in C_L^2 (COB-2021-1010 eq 17)"
+    if model.cd0 is not None and model.oswald_efficiency is not None and model.drag is not None:
+        cd0, e = model.cd0, model.oswald_efficiency
+        k = model.induced_drag_factor
+        assert k is not None
+        changes |= {"cd0": cd0.value, "oswald_efficiency": e.value}
+        transferred += ["CD0", "e"]
+        sources["aerodynamics.tables.CD"] = table_where
+        sources["aerodynamics.CD0"] = (
+            f"{where}; {polar}, {model.linear_points} points; 95 % CI {cd0.low:.5f} to "
+            f"{cd0.high:.5f}"
+        )
+        sources["aerodynamics.oswald_efficiency"] = (
+            f"{where}; {polar}: k = {k.value:.5f} (95 % CI {k.low:.5f} to {k.high:.5f}), "
+            f"e = 1 / (pi A k) with this aircraft's A = {aircraft.aspect_ratio:.4f} (the test "
+            f"model's is {result.model.aspect_ratio:.4f}), so that it flies the tunnel's k; "
+            f"{_interval(e.low, e.high, 4)}"
+        )
+        lines.append(
+            f"CD0 = {cd0.value:.5f} (95 % CI {cd0.low:.5f} to {cd0.high:.5f}), k = "
+            f"{k.value:.5f}, e = {e.value:.4f} ({_interval(e.low, e.high, 4)}; A = "
+            f"{aircraft.aspect_ratio:.4f}): drag polar over the linear range"
+        )
+    if model.cm0 is not None and model.cm_alpha_per_rad is not None:
+        cm0, cm_a = model.cm0, model.cm_alpha_per_rad
+        changes |= {"cm0": cm0.value, "cm_alpha_per_rad": cm_a.value}
+        transferred += ["Cm0", "Cm_alpha"]
+        moment = f"least squares of C_m on alpha, {model.linear_points} points; {cg}"
+        sources["aerodynamics.tables.Cm"] = f"{table_where}; {cg}"
+        sources["aerodynamics.Cm0"] = (
+            f"{where}; {moment}; 95 % CI {cm0.low:+.5f} to {cm0.high:+.5f}"
+        )
+        sources["aerodynamics.Cm_alpha_per_rad"] = (
+            f"{where}; {moment}; 95 % CI {cm_a.low:+.5f} to {cm_a.high:+.5f}"
+        )
+        lines.append(
+            f"Cm0 = {cm0.value:+.5f} (95 % CI {cm0.low:+.5f} to {cm0.high:+.5f}), Cm_alpha = "
+            f"{cm_a.value:+.5f} /rad (95 % CI {cm_a.low:+.5f} to {cm_a.high:+.5f}): straight "
+            "line over the linear range"
+        )
+        lines.append(f"Pitching moment: {cg}.")
+    tables = AeroTables(
+        alpha_rad=tuple(float(v) for v in model.alpha_rad),
+        lift=tuple(float(v) for v in model.lift),
+        drag=None if model.drag is None else tuple(float(v) for v in model.drag),
+        pitching_moment=(
+            None
+            if model.pitching_moment is None
+            else tuple(float(v) for v in model.pitching_moment)
+        ),
+    )
+    range_note = "the tables' alpha range, the range flown"
+    sources["aerodynamics.alpha_min_deg"] = range_note
+    sources["aerodynamics.alpha_max_deg"] = range_note
+    given = {"C_L": model.lift, "C_D": model.drag, "C_m": model.pitching_moment}
+    axes = ", ".join(n for n, v in given.items() if v is not None)
     updated = aircraft.replace(
         name=new_name,
         cl0=float(fit.intercept),
         cl_alpha_per_rad=float(fit.slope),
-        description=f"{aircraft.description} (CL0 and CL_alpha from the wind tunnel)",
+        alpha_min_rad=float(model.alpha_rad[0]),
+        alpha_max_rad=float(model.alpha_rad[-1]),
+        aero_tables=tables,
+        description=f"{aircraft.description} ({axes} tables and "
+        f"{', '.join(transferred)} from the wind tunnel)",
         sources=sources,
+        **changes,
+    )
+    stall = (
+        f"C_L,max {model.cl_max:.4f} at {math.degrees(model.alpha_cl_max_rad):.2f} deg"
+        if model.stall_reached
+        else f"no stall in the data: the largest C_L, {model.cl_max:.4f}, is at the last alpha"
     )
     header = "\n".join(
         [
-            f"{new_name}: {aircraft.name} with CL0 and CL_alpha from wind-tunnel data "
-            "(gffsim tunnel reduce).",
+            f"{new_name}: {aircraft.name} with {axes} tables and {', '.join(transferred)} "
+            "from wind-tunnel data (gffsim tunnel reduce).",
             f"Base aircraft: {base_label}. Raw data: {data_label}.",
             f"Tunnel {result.tunnel.name}, model {result.model.name}; corrections off: "
             f"{', '.join(off) or 'none'}; wake model {result.reduced.corrections.wake_model}.",
-            f"Fit: runs {runs}, alpha <= {math.degrees(analysis.alpha_linear_max_rad):.2f} deg, "
+            f"Tables ({axes}): the corrected points of runs {runs}, {model.alpha_rad.size} "
+            f"alphas, {lo_deg:.3f} to {hi_deg:.3f} deg (the range flown), points within "
+            f"{bin_deg:g} deg averaged; {stall}. Any tables of the base aircraft are replaced.",
+            f"Fit: runs {runs}, alpha <= {linear_deg:.2f} deg, "
             f"{fit.count} points; offset runs left out: {offset}.",
             f"Repeatability: {result.repeatability_source}.",
             f"CL0 = {float(fit.intercept):+.5f} (95 % CI {ci_0[0]:+.5f} to {ci_0[1]:+.5f}; "
             f"{fit.interval_basis})",
             f"CL_alpha = {float(fit.slope):.5f} /rad (95 % CI {ci_a[0]:.5f} to {ci_a[1]:.5f})",
+            *lines,
             f"Reynolds number on the mean chord: test {re_test:.3g} "
             f"({result.model.mean_chord_m:g} m), flight {re_flight:.3g} "
             f"({aircraft.mean_chord_m:g} m, {flight_airspeed_mps:g} m/s, ISA "
@@ -272,7 +420,8 @@ def _with_disable_flags(command: F) -> F:
     "--update-aircraft",
     "aircraft_name",
     metavar="NAME|PATH",
-    help="Aircraft whose CL0 and CL_alpha to replace (needs --to).",
+    help="Aircraft to give the tunnel's curves as tables, and its CL0, CL_alpha, CD0, e, Cm0 "
+    "and Cm_alpha (where the balance gives them) (needs --to).",
 )
 @click.option(
     "--to",
@@ -304,6 +453,16 @@ def _with_disable_flags(command: F) -> F:
     metavar="M",
     help="Flight altitude (ISA) for the flight Reynolds number [m] (0 to 20,000).",
 )
+@click.option(
+    "--alpha-bin",
+    "alpha_bin_deg",
+    default=math.degrees(DEFAULT_ALPHA_BIN_RAD),
+    show_default=True,
+    type=FiniteFloat(0, 5, min_open=True),
+    metavar="DEG",
+    help="Points of the runs whose corrected alphas lie within DEG of each other are averaged "
+    "into one point of the --to tables [deg] (above 0 up to 5).",
+)
 def reduce_command(
     raw: str | None,
     tunnel_name: str,
@@ -320,6 +479,7 @@ def reduce_command(
     new_name: str | None,
     flight_airspeed_mps: float,
     flight_altitude_m: float,
+    alpha_bin_deg: float,
     **disabled: bool,
 ) -> None:
     """Reduce balance data RAW.csv to corrected coefficients and fit the lift curve.
@@ -382,6 +542,7 @@ def reduce_command(
             new_name,
             flight_airspeed_mps,
             flight_altitude_m,
+            math.radians(alpha_bin_deg),
         )
     roles = {csv_out: "coefficients", png_out: "plot", toml_out: "aircraft"}
     summary = reduction_summary(result.reduced, result.analysis) | {

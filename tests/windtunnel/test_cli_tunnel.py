@@ -6,9 +6,12 @@ registration of the ``tunnel`` group fails these tests.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
+import io
 import json
+import math
 import os
 import subprocess
 import sys
@@ -184,7 +187,10 @@ def test_update_aircraft_writes_a_new_file_and_never_overwrites(capsys, tmp_path
     # its own name (the file's stem), not the built-in's
     assert new.name == "gff14_tunnel" != old.name
     text = target.read_text()
-    assert text.startswith("# gff14_tunnel: gff14 with CL0 and CL_alpha from wind-tunnel data")
+    assert text.startswith(
+        "# gff14_tunnel: gff14 with C_L, C_D, C_m tables and CL0, CL_alpha, CD0, e, Cm0, "
+        "Cm_alpha from wind-tunnel data"
+    )
     assert "Reynolds number on the mean chord: test 4.1e+05" in text and "flight 1.7e+06" in text
     # the raw data by name and SHA-256, never by an absolute (site-packages) path
     digest = hashlib.sha256(SAMPLE.read_bytes()).hexdigest()
@@ -525,3 +531,177 @@ def test_a_model_without_a_moment_reference_warns_in_one_line(capsys, tmp_path):
         "gffsim: warning: model 'gff38' gives no balance.reference_x_over_chord: the "
         "streamline-curvature moment is taken about the quarter chord\n"
     )
+
+
+def _rows(path):
+    with open(path, newline="") as handle:
+        return [
+            {k: float(v) if k != "run" else v for k, v in r.items()} for r in csv.DictReader(handle)
+        ]
+
+
+@pytest.fixture(scope="module")
+def tunnel_gff14(tmp_path_factory):
+    """`reduce --out --json --update-aircraft gff14 --to`: CSV rows, the JSON, the model file."""
+    folder = tmp_path_factory.mktemp("tables")
+    coefficients, target = folder / "c.csv", folder / "gff14_tunnel.toml"
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        code = main(
+            [
+                "tunnel", "reduce", "--json", "--out", str(coefficients),
+                "--update-aircraft", "gff14", "--to", str(target),
+            ]
+        )  # fmt: skip
+    assert code == 0
+    return _rows(coefficients), json.loads(printed.getvalue()), target
+
+
+def test_update_aircraft_tables_are_the_hand_averages_of_the_coefficient_rows(capsys, tunnel_gff14):
+    rows, _, target = tunnel_gff14
+    tables = load_aircraft(target).aero_tables
+    assert tables is not None and tables.elevator_rad is None
+    alpha = np.degrees(tables.alpha_rad)
+    assert alpha.size == 17 and np.all(np.diff(alpha) > 0)
+    # by hand: the rows of runs 1, 2 and 3 at one tunnel setting, averaged
+    for setting, knot in ((0.0, 0), (8.0, 8), (15.0, 15), (16.0, 16)):
+        same = [r for r in rows if r["uncorrected_alpha_deg"] == setting]
+        assert sorted(r["run"] for r in same) == ["1", "2", "3"]
+        # (the CSV holds 10 significant digits)
+        assert alpha[knot] == pytest.approx(sum(r["alpha_deg"] for r in same) / 3, abs=1e-8)
+        for name, table in (
+            ("CL", tables.lift),
+            ("CD", tables.drag),
+            ("Cm", tables.pitching_moment),
+        ):
+            assert table[knot] == pytest.approx(sum(r[name] for r in same) / 3, abs=1e-10)
+    # post-stall: the lift falls after its maximum at 15 deg
+    assert int(np.argmax(tables.lift)) == 15 and tables.lift[16] < tables.lift[15]
+    # the range flown is the tables'
+    new = load_aircraft(target)
+    assert (new.alpha_min_rad, new.alpha_max_rad) == (tables.alpha_rad[0], tables.alpha_rad[-1])
+
+
+def test_update_aircraft_tables_equal_the_reduced_curves(tunnel_gff14):
+    from gffsim.windtunnel.aerotables import tunnel_aero_model
+    from gffsim.windtunnel.pipeline import reduce_file
+
+    _, _, target = tunnel_gff14
+    new = load_aircraft(target)
+    result = reduce_file()
+    model = tunnel_aero_model(result.reduced, result.analysis, new.aspect_ratio)
+    t = new.aero_tables
+    np.testing.assert_allclose(t.alpha_rad, model.alpha_rad, rtol=1e-13, atol=1e-16)
+    for written, reduced in ((t.lift, model.lift), (t.drag, model.drag)):
+        np.testing.assert_array_equal(written, reduced)
+    np.testing.assert_array_equal(t.pitching_moment, model.pitching_moment)
+    assert new.aero.cd0 == model.cd0.value and new.aero.cm0 == model.cm0.value
+
+
+def test_update_aircraft_polar_and_moment_are_hand_least_squares(tunnel_gff14):
+    rows, summary, target = tunnel_gff14
+    new, text = load_aircraft(target), target.read_text()
+    # the points of the lift-curve fit: every run (none is offset) up to the linear range's end
+    # (the lowest of the runs' ends in corrected alpha, which leaves out runs 2 and 3 at 11 deg)
+    assert summary["fit"]["runs"] == ["1", "2", "3"]
+    linear_deg = summary["alpha_linear_max_deg"]
+    chosen = [r for r in rows if r["alpha_deg"] <= linear_deg + 1e-7]
+    assert len(chosen) == 34
+    cl = np.array([r["CL"] for r in chosen])
+    k, cd0 = np.polyfit(cl**2, [r["CD"] for r in chosen], 1)
+    assert new.aero.cd0 == pytest.approx(cd0, rel=1e-6)
+    aspect_ratio = 1.47**2 / 0.92  # gff14's b^2 / S
+    assert new.aero.oswald_efficiency == pytest.approx(1 / (np.pi * aspect_ratio * k), rel=1e-6)
+    # the aircraft flies the tunnel's induced drag: k = 1 / (pi e A) is kept
+    assert new.induced_drag_factor == pytest.approx(k, rel=1e-6)
+    slope, intercept = np.polyfit(
+        np.radians([r["alpha_deg"] for r in chosen]), [r["Cm"] for r in chosen], 1
+    )
+    assert new.aero.cm_alpha_per_rad == pytest.approx(slope, rel=1e-6)
+    assert new.aero.cm0 == pytest.approx(intercept, rel=1e-6)
+    sources = tomllib.loads(text)["sources"]
+    for field in ("CD0", "oswald_efficiency", "Cm0", "Cm_alpha_per_rad"):
+        assert "wind tunnel: gff38_sample.csv" in sources[f"aerodynamics.{field}"]
+        assert "95 % CI" in sources[f"aerodynamics.{field}"]
+    for field in ("alpha_deg", "CL", "CD", "Cm"):
+        assert "averaged" in sources[f"aerodynamics.tables.{field}"]
+    cg = "taken as the aircraft's centre of gravity"
+    assert cg in sources["aerodynamics.tables.Cm"] and cg in text.split("\n\n")[0]
+    assert "0.25 of the mean chord" in sources["aerodynamics.Cm_alpha_per_rad"]
+    assert "C_L,max 0.6220 at 15.25 deg" in sources["aerodynamics.tables.CL"]
+
+
+def test_update_aircraft_round_trip_through_trim(capsys, tunnel_gff14):
+    from scipy.interpolate import PchipInterpolator
+
+    _, _, target = tunnel_gff14
+    new = load_aircraft(target)
+    t = new.aero_tables
+    lift = PchipInterpolator(t.alpha_rad, t.lift)
+    moment = PchipInterpolator(t.alpha_rad, t.pitching_moment)
+    altitude = 100.0
+    # ISA troposphere by hand: rho = 1.225 (1 - 0.0065 h / 288.15)^4.2559 (4 digits: 2e-7)
+    rho = 1.225 * (1.0 - 0.0065 * altitude / 288.15) ** 4.2559
+    weight = 20.0 * 9.80665
+    for airspeed in (40.0, 30.0):
+        code, out, err = run(
+            capsys, "trim", "--aircraft", target, "--airspeed", airspeed, "--altitude", altitude,
+            "--json",
+        )  # fmt: skip
+        assert code == 0, err
+        trim = json.loads(out)
+        a, thrust = trim["alpha_rad"], trim["thrust_N"]
+        # level flight: L + T sin(alpha) = W (eq 10 with the erratum's sign), on the table's C_L
+        q_s = 0.5 * rho * airspeed**2 * 0.92
+        assert float(lift(a)) * q_s + thrust * math.sin(a) == pytest.approx(weight, rel=1e-6)
+        # pitch: the table's C_m plus the linear elevator term is zero (thrust on the c.g.)
+        elevator = -float(moment(a)) / -0.3
+        assert trim["elevator_rad"] == pytest.approx(elevator, abs=1e-12)
+    # the slow end is the table's C_L,max: 1 / V^2 scales the C_L needed
+    cl_max = float(np.max(t.lift))
+    slowest = math.sqrt(weight / (0.5 * rho * 0.92 * cl_max))
+    code, out, err = run(
+        capsys, "trim", "--aircraft", target, "--airspeed", 1.05 * slowest, "--altitude", altitude,
+        "--json",
+    )  # fmt: skip
+    assert code == 0, err
+    assert json.loads(out)["alpha_rad"] < float(t.alpha_rad[int(np.argmax(t.lift))])
+    code, _, err = run(
+        capsys, "trim", "--aircraft", target, "--airspeed", 0.95 * slowest, "--altitude", altitude
+    )
+    assert code == 1 and "no trim" in err
+
+
+def test_update_aircraft_too_few_alphas_or_an_unphysical_polar_is_one_line(capsys, tmp_path):
+    import dataclasses
+
+    from gffsim.cli_tunnel import _checked_tunnel_model
+    from gffsim.errors import InputError
+    from gffsim.windtunnel.pipeline import reduce_file
+
+    # 0 to 12 deg in bins of 5 deg: three table points, one short of the four a table needs
+    lines = SAMPLE.read_text().splitlines(keepends=True)
+    keep = [x for x in lines if x.startswith(("#", "run,")) or ",tare," in x]
+    keep += [x for x in lines if ",run," in x and float(x.split(",")[3]) <= 12.0]
+    short = tmp_path / "to12.csv"
+    short.write_text("".join(keep))
+    target = tmp_path / "n.toml"
+    args = ("tunnel", "reduce", short, "--update-aircraft", "gff14", "--to", target)
+    code, _, err = run(capsys, *args, "--alpha-bin", 5)
+    assert code == 2 and err.count("\n") == 1 and not target.exists()
+    assert "to12.csv: runs 1, 2, 3 give 3 distinct alphas (within --alpha-bin 5 deg)" in err
+    code, _, err = run(capsys, *args)  # the default bins: 13 alphas
+    assert code == 0, err
+    assert load_aircraft(target).aero_tables.alpha_rad.__len__() == 13
+    code, _, err = run(capsys, *args[:-1], tmp_path / "m.toml", "--alpha-bin", 0)
+    assert code == 2 and "--alpha-bin" in err
+    # drag that falls with C_L^2, and a negative drag: refused before a file is written
+    result = reduce_file()
+    c = dict(result.reduced.coefficients)
+    for drag, message in (
+        (0.05 - 0.05 * c["CL"] ** 2, "gives k = -0.05 <= 0"),
+        (c["CD"] - 0.03, "the averaged C_D is negative at alpha -0.00 deg"),
+    ):
+        reduced = dataclasses.replace(result.reduced, coefficients={**c, "CD": drag})
+        with pytest.raises(InputError, match=message):
+            _checked_tunnel_model(dataclasses.replace(result, reduced=reduced), 2.35, 0.005)
