@@ -349,6 +349,33 @@ def _updated_aircraft(
     return updated, header
 
 
+def _aircraft_summary(aircraft: Any) -> dict[str, Any]:
+    """What the --to model file holds from the tunnel, for the JSON and text summaries."""
+    from gffsim.aero import max_lift
+
+    t = aircraft.aero_tables
+    names = (("CL", t.lift), ("CD", t.drag), ("Cm", t.pitching_moment))
+    stall = max_lift(aircraft)
+    d = aircraft.aero
+    return {
+        "name": aircraft.name,
+        "tables": [n for n, v in names if v is not None],
+        "table_points": len(t.alpha_rad),
+        "alpha_range_deg": [math.degrees(t.alpha_rad[0]), math.degrees(t.alpha_rad[-1])],
+        "CL_max": None if stall is None else stall[0],
+        "alpha_CL_max_deg": None if stall is None else math.degrees(stall[1]),
+        "derivatives": {
+            "CL0": d.cl0,
+            "CL_alpha_per_rad": d.cl_alpha_per_rad,
+            "CD0": d.cd0,
+            "oswald_efficiency": d.oswald_efficiency,
+            "Cm0": d.cm0,
+            "Cm_alpha_per_rad": d.cm_alpha_per_rad,
+        },
+        "aspect_ratio": aircraft.aspect_ratio,
+    }
+
+
 _WHAT = {"buoyancy": "buoyancy corrections (the empty tunnel's gradient and the wake's)"}
 _DISABLE = [
     click.option(
@@ -549,6 +576,8 @@ def reduce_command(
         "repeatability_source": result.repeatability_source,
         "files": {roles[p]: str(p) for p in (csv_out, png_out, toml_out) if p is not None},
     }
+    if updated is not None:
+        summary["aircraft"] = _aircraft_summary(updated[0])
     try:
         text = json.dumps(summary, indent=2, allow_nan=False)
     except ValueError:
@@ -641,5 +670,19 @@ def _echo_summary(s: dict[str, Any]) -> None:
         )
     for name, size in s["correction_sizes"].items():
         click.echo(f"  {name}: " + ", ".join(f"{k} {v:.3g}" for k, v in size.items()))
+    if "aircraft" in s:
+        a = s["aircraft"]
+        tables = a["tables"]
+        stall = (
+            f"C_L,max {a['CL_max']:.4f} at {a['alpha_CL_max_deg']:.2f} deg"
+            if a["CL_max"] is not None
+            else "no stall in the tables"
+        )
+        click.echo(
+            f"  model file {a['name']}: {', '.join(tables)} tables at {a['table_points']} alphas "
+            f"({a['alpha_range_deg'][0]:.3f} to {a['alpha_range_deg'][1]:.3f} deg), {stall}; "
+            + ", ".join(f"{k} {v:.4g}" for k, v in a["derivatives"].items())
+            + f" (e for the aircraft's aspect ratio {a['aspect_ratio']:.4g})"
+        )
     for role, path in s["files"].items():
         click.echo(f"wrote {path}  ({role})")

@@ -558,7 +558,7 @@ def tunnel_gff14(tmp_path_factory):
 
 
 def test_update_aircraft_tables_are_the_hand_averages_of_the_coefficient_rows(capsys, tunnel_gff14):
-    rows, _, target = tunnel_gff14
+    rows, summary, target = tunnel_gff14
     tables = load_aircraft(target).aero_tables
     assert tables is not None and tables.elevator_rad is None
     alpha = np.degrees(tables.alpha_rad)
@@ -575,8 +575,18 @@ def test_update_aircraft_tables_are_the_hand_averages_of_the_coefficient_rows(ca
             ("Cm", tables.pitching_moment),
         ):
             assert table[knot] == pytest.approx(sum(r[name] for r in same) / 3, abs=1e-10)
-    # post-stall: the lift falls after its maximum at 15 deg
+    # post-stall: the lift falls after its maximum at 15 deg, which is the model's C_L,max
     assert int(np.argmax(tables.lift)) == 15 and tables.lift[16] < tables.lift[15]
+    from gffsim.aero import max_lift
+
+    same = [r for r in rows if r["uncorrected_alpha_deg"] == 15.0]
+    cl_max, alpha_max = max_lift(load_aircraft(target))
+    assert cl_max == pytest.approx(sum(r["CL"] for r in same) / 3, abs=1e-10)
+    assert math.degrees(alpha_max) == pytest.approx(sum(r["alpha_deg"] for r in same) / 3, abs=1e-8)
+    # the JSON summary says the same
+    aircraft = summary["aircraft"]
+    assert aircraft["tables"] == ["CL", "CD", "Cm"] and aircraft["table_points"] == 17
+    assert (aircraft["CL_max"], aircraft["alpha_CL_max_deg"]) == (cl_max, math.degrees(alpha_max))
     # the range flown is the tables'
     new = load_aircraft(target)
     assert (new.alpha_min_rad, new.alpha_max_rad) == (tables.alpha_rad[0], tables.alpha_rad[-1])
