@@ -235,7 +235,8 @@ def _updated_aircraft(
         f"the points whose corrected alphas lie within {bin_deg:g} deg of each other are "
         "averaged (arithmetic mean of alpha and coefficient)"
     )
-    sources = dict(aircraft.sources)
+    # the base's tables are replaced, and so are their sources
+    sources = {k: v for k, v in aircraft.sources.items() if not k.startswith("aerodynamics.tables")}
     sources["aerodynamics.CL0"] = (
         f"{where}; 95 % CI {ci_0[0]:+.4f} to {ci_0[1]:+.4f} ({fit.interval_basis})"
     )
@@ -271,6 +272,10 @@ def _updated_aircraft(
             f"{k.value:.5f}, e = {e.value:.4f} ({_interval(e.low, e.high, 4)}; A = "
             f"{aircraft.aspect_ratio:.4f}): drag polar over the linear range"
         )
+    else:
+        lines.append(
+            "Drag: the base aircraft's CD0 and e, no C_D table (the balance gives no drag)."
+        )
     if model.cm0 is not None and model.cm_alpha_per_rad is not None:
         cm0, cm_a = model.cm0, model.cm_alpha_per_rad
         changes |= {"cm0": cm0.value, "cm_alpha_per_rad": cm_a.value}
@@ -289,6 +294,11 @@ def _updated_aircraft(
             "line over the linear range"
         )
         lines.append(f"Pitching moment: {cg}.")
+    else:
+        lines.append(
+            "Pitching moment: the base aircraft's Cm0 and Cm_alpha, no C_m table (the balance "
+            "gives no pitching moment)."
+        )
     tables = AeroTables(
         alpha_rad=tuple(float(v) for v in model.alpha_rad),
         lift=tuple(float(v) for v in model.lift),

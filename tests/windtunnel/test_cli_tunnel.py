@@ -715,3 +715,35 @@ def test_update_aircraft_too_few_alphas_or_an_unphysical_polar_is_one_line(capsy
         reduced = dataclasses.replace(result.reduced, coefficients={**c, "CD": drag})
         with pytest.raises(InputError, match=message):
             _checked_tunnel_model(dataclasses.replace(result, reduced=reduced), 2.35, 0.005)
+
+
+def test_update_aircraft_without_a_moment_balance_keeps_the_base_moment(capsys, tmp_path):
+    # the sample without its pitching_moment_Nm column: lift and drag only
+    lines = [x for x in SAMPLE.read_text().splitlines() if not x.startswith("#")]
+    raw = tmp_path / "no_moment.csv"
+    raw.write_text("\n".join(",".join(x.split(",")[:10]) for x in lines) + "\n")
+    assert "pitching_moment_Nm" not in raw.read_text()
+    target = tmp_path / "lift_drag.toml"
+    code, _, err = run(
+        capsys, "tunnel", "reduce", raw, "--update-aircraft", "gff14", "--to", target
+    )
+    assert code == 0, err
+    new, old = load_aircraft(target), load_aircraft("gff14")
+    assert new.aero_tables.pitching_moment is None and new.aero_tables.drag is not None
+    assert (new.aero.cm0, new.aero.cm_alpha_per_rad) == (old.aero.cm0, old.aero.cm_alpha_per_rad)
+    assert new.aero.cd0 != old.aero.cd0
+    text = target.read_text()
+    assert "the base aircraft's Cm0 and Cm_alpha, no C_m table" in text
+    sources = tomllib.loads(text)["sources"]
+    assert sources["aerodynamics.Cm0"] == old.sources["aerodynamics.Cm0"]
+    assert "aerodynamics.tables.Cm" not in sources and "aerodynamics.tables.CD" in sources
+    # a tunnel-updated file (with a C_m table) updated again from the test without a moment:
+    # its C_m table and that table's source go, its tunnel Cm0 stays
+    full, again = tmp_path / "full.toml", tmp_path / "again.toml"
+    assert run(capsys, "tunnel", "reduce", "--update-aircraft", "gff14", "--to", full)[0] == 0
+    assert "aerodynamics.tables.Cm" in tomllib.loads(full.read_text())["sources"]
+    code, _, err = run(capsys, "tunnel", "reduce", raw, "--update-aircraft", full, "--to", again)
+    assert code == 0, err
+    assert "aerodynamics.tables.Cm" not in tomllib.loads(again.read_text())["sources"]
+    assert load_aircraft(again).aero_tables.pitching_moment is None
+    assert load_aircraft(again).aero.cm0 == load_aircraft(full).aero.cm0
