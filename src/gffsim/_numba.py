@@ -40,6 +40,7 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.dynamics.kernel", "angles_near", False),
     ("gffsim.dynamics.kernel", "_flow_with", False),
     ("gffsim.dynamics.tables", "hermite", False),
+    ("gffsim.dynamics.tables", "_clamped", False),
     ("gffsim.dynamics.tables", "tabulated_one", False),
     ("gffsim.dynamics.kernel", "_linear_coefficients", False),
     ("gffsim.dynamics.kernel", "coefficients", False),

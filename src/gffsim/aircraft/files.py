@@ -12,6 +12,7 @@ import itertools
 import math
 import os
 import warnings
+from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, NewType, Self, get_args
@@ -152,7 +153,7 @@ _TableElevator = NewType("_TableElevator", float)
 _TABLE_COEFFICIENTS = ("CL", "CD", "Cm")
 
 
-def _strictly_increasing(name: str, values: list[float]) -> None:
+def _strictly_increasing(name: str, values: Sequence[float]) -> None:
     for k, (a, b) in enumerate(itertools.pairwise(values)):
         if b <= a:
             raise ValueError(
@@ -234,10 +235,10 @@ class _TablesSection(_Section):
         return self
 
     def to_tables(self) -> AeroTables:
-        def rad(values: list[float] | None) -> tuple[float, ...] | None:
+        def rad(values: Sequence[float] | None) -> tuple[float, ...] | None:
             return None if values is None else tuple(math.radians(v) for v in values)
 
-        def numbers(values: list[float] | None) -> tuple[float, ...] | None:
+        def numbers(values: Sequence[float] | None) -> tuple[float, ...] | None:
             return None if values is None else tuple(float(v) for v in values)
 
         return AeroTables(
@@ -597,9 +598,9 @@ class AircraftFile(_Section):
                 f"geometry.span_m; the plausible range is {GYRATION_SPAN_RANGE.text()} times "
                 "the span"
             )
-        tables = self.aerodynamics.tables
-        if tables is not None:
-            self._check_tables(tables)
+        aero_tables = self.aerodynamics.tables
+        if aero_tables is not None:
+            self._check_tables(aero_tables)
         thrust = self.propulsion
         if self.engine is not None and thrust.thrust_idle_N >= thrust.thrust_max_N:
             raise ValueError(
@@ -990,9 +991,10 @@ def aircraft_to_data(aircraft: Aircraft) -> dict[str, Any]:
         tables["calibration"] = {"elevator": elevator}
     if aircraft.aero_tables is not None:
         aero = tables["aerodynamics"]
-        aero["tables"] = _tables_to_data(aircraft.aero_tables)
+        table_data = _tables_to_data(aircraft.aero_tables)
+        aero["tables"] = table_data
         # the file's rule: the linear fields' alpha range lies inside the tables'
-        low, high = aero["tables"]["alpha_deg"][0], aero["tables"]["alpha_deg"][-1]
+        low, high = table_data["alpha_deg"][0], table_data["alpha_deg"][-1]
         aero["alpha_min_deg"] = max(low, min(aero["alpha_min_deg"], high))
         aero["alpha_max_deg"] = min(high, max(aero["alpha_max_deg"], low))
     return tables

@@ -208,6 +208,15 @@ def tabulated(block: Any, alpha_rad: Any, elevator_rad: Any) -> Any:
     return block[_LIFT], cl, block[_DRAG], cd, moment_flag, cm
 
 
+def _clamped(index: Any, last: int) -> Any:
+    """``index`` limited to 0 .. ``last`` (one point: the end intervals extended)."""
+    if index < 0:
+        return 0
+    if index > last:
+        return last
+    return index
+
+
 def tabulated_one(block: Any, alpha_rad: float, elevator_rad: float) -> Any:
     """:func:`tabulated` for one aircraft at one point, in the form numba compiles.
 
@@ -225,7 +234,7 @@ def tabulated_one(block: Any, alpha_rad: float, elevator_rad: float) -> Any:
     """
     count, columns = int(block[0]), int(block[1])
     b = HEADER
-    k = min(max(np.searchsorted(block[b : b + count], alpha_rad, side="right") - 1, 0), count - 2)
+    k = _clamped(np.searchsorted(block[b : b + count], alpha_rad, side="right") - 1, count - 2)
     x0, x1 = block[b + k], block[b + k + 1]
     s = b + count
     cl = hermite(x0, x1, block[s + k], block[s + k + 1], block[s + count + k],
@@ -239,9 +248,8 @@ def tabulated_one(block: Any, alpha_rad: float, elevator_rad: float) -> Any:
     moment_flag = block[_MOMENT]
     if block[_MOMENT_ELEVATOR] > 0:
         e = b + 7 * count
-        i = min(
-            max(np.searchsorted(block[e : e + columns], elevator_rad, side="right") - 1, 0),
-            columns - 2,
+        i = _clamped(
+            np.searchsorted(block[e : e + columns], elevator_rad, side="right") - 1, columns - 2
         )
         e0, e1 = block[e + i], block[e + i + 1]
         v = e + columns
