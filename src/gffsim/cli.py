@@ -267,6 +267,11 @@ _LAZY_COMMANDS: dict[str, tuple[str, str, str]] = {
         "design_input",
         "Design an elevator input (multisine, 3-2-1-1, doublet) and predict its standard errors.",
     ),
+    "export": (
+        "gffsim.cli_export",
+        "export",
+        "The aircraft for other simulators: JSBSim, FlightGear and ArduPilot SITL.",
+    ),
     "identify": (
         "gffsim.cli_identify",
         "identify",

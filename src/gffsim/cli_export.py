@@ -1,0 +1,141 @@
+"""``gffsim export``: the aircraft for other simulators (JSBSim, FlightGear, ArduPilot SITL).
+
+No physics here: it trims with :func:`gffsim.trim.trim`, builds the files with
+:mod:`gffsim.export.jsbsim` and writes them with :mod:`gffsim.export.folder`. Importing this
+module loads neither scipy, numba nor jsbsim.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from gffsim.cli import MAX_AIRSPEED_MPS, _aircraft_option, _altitude_type, _Deferred
+from gffsim.cli_common import FiniteFloat
+from gffsim.errors import shown
+
+__all__ = ["export"]
+
+DEFAULT_AIRSPEED_MPS = 40.0  # the GFF's flight-test condition of docs/flight-test.md
+DEFAULT_ALTITUDE_M = 100.0
+
+
+@click.group("export", invoke_without_command=True)
+@click.pass_context
+def export(context: click.Context) -> None:
+    """The aircraft for other simulators: JSBSim, FlightGear and ArduPilot SITL."""
+    if context.invoked_subcommand is None:  # plain `gffsim export`: the help
+        click.echo(context.get_help())
+
+
+@export.command("jsbsim")
+@click.option(
+    "--aircraft", cls=_Deferred, resolve=_aircraft_option, show_default=True, metavar="NAME|PATH"
+)
+@click.option(
+    "--to",
+    "folder",
+    required=True,
+    metavar="DIR",
+    help="New folder (or an empty one) to write: DIR/aircraft/NAME/NAME.xml and the rest.",
+)
+@click.option(
+    "--airspeed",
+    "airspeed_mps",
+    type=FiniteFloat(0, MAX_AIRSPEED_MPS, min_open=True),
+    default=DEFAULT_AIRSPEED_MPS,
+    show_default=True,
+    metavar="MPS",
+    help=f"Trim airspeed of reset00.xml [m/s], 0 to {MAX_AIRSPEED_MPS:g}.",
+)
+@click.option(
+    "--altitude",
+    "altitude_m",
+    cls=_Deferred,
+    resolve=_altitude_type,
+    default=DEFAULT_ALTITUDE_M,
+    show_default=True,
+    metavar="M",
+    help="Trim altitude of reset00.xml above sea level [m], ISA 0 to 20,000.",
+)
+@click.option(
+    "--name",
+    "model_name",
+    metavar="NAME",
+    help="JSBSim model name (letters, digits, _ - .); default the aircraft's name.",
+)
+@click.option(
+    "--latitude",
+    "latitude_deg",
+    type=FiniteFloat(-90, 90),
+    default=45.8,
+    show_default=True,
+    metavar="DEG",
+    help="Latitude of reset00.xml [deg], -90 to 90. The default is where JSBSim's gravity is "
+    "g0, gffsim's (so gffsim's trim is a trim there).",
+)
+@click.option(
+    "--longitude",
+    "longitude_deg",
+    type=FiniteFloat(-180, 180),
+    default=0.0,
+    show_default=True,
+    metavar="DEG",
+    help="Longitude of reset00.xml [deg], -180 to 180.",
+)
+@click.option(
+    "--flat-earth",
+    is_flag=True,
+    help="Give the model gffsim's flat, still Earth with gravity g0 instead of JSBSim's round, "
+    "rotating one (for comparisons with gffsim; not for ArduPilot SITL or FlightGear).",
+)
+def jsbsim_command(
+    aircraft: str,
+    folder: str,
+    airspeed_mps: float,
+    altitude_m: float,
+    model_name: str | None,
+    latitude_deg: float,
+    longitude_deg: float,
+    flat_earth: bool,
+) -> None:
+    """A JSBSim aircraft of the model, trimmed, with its FlightGear aircraft file.
+
+    Writes DIR/aircraft/NAME/: NAME.xml (the flight-dynamics model), reset00.xml (the gffsim
+    trim at --airspeed and --altitude as initial conditions), NAME-set.xml (FlightGear) and
+    Engines/. The pilot's inputs are fcs/elevator-cmd-norm (+1 trailing edge down), also
+    fcs/elevator-cmd-rad (an increment), and fcs/throttle-cmd-norm with gffsim's throttle law.
+    See docs/export.md.
+    """
+    from gffsim.aircraft.files import load_aircraft
+    from gffsim.export.folder import check_export_folder, write_export_folder
+    from gffsim.export.jsbsim import Site, check_model_name, export_jsbsim
+    from gffsim.trim import trim
+
+    target = check_export_folder(folder)
+    if model_name is not None:
+        check_model_name(model_name)
+    model = load_aircraft(aircraft)
+    trimmed = trim(model, airspeed_mps, altitude_m)
+    files = export_jsbsim(
+        model,
+        trimmed,
+        name=model_name,
+        planet="flat" if flat_earth else "earth",
+        site=Site(latitude_deg=latitude_deg, longitude_deg=longitude_deg),
+    )
+    write_export_folder(files.files, target)
+    where = Path(target) / "aircraft" / files.name
+    click.echo(f"Wrote {shown(str(where))}/ ({len(files.files)} files) for JSBSim and FlightGear")
+    throttle = "" if files.trim_throttle is None else f", throttle {files.trim_throttle:.4f}"
+    click.echo(
+        f"  reset00.xml: trim at {trimmed.airspeed_mps:g} m/s, {trimmed.altitude_m:g} m: alpha "
+        f"{trimmed.alpha_rad:.4f} rad, elevator {trimmed.elevator_rad:.4f} rad, thrust "
+        f"{trimmed.thrust_N:.2f} N{throttle}"
+    )
+    if files.trim_throttle is not None:
+        click.echo(
+            "  to hold it, set fcs/throttle-cmd-norm to fcs/gffsim/trim-throttle-norm "
+            f"({files.trim_throttle:.4f}) after run_ic()"
+        )
