@@ -42,6 +42,7 @@ from gffsim.dynamics.kernel import (
     P_SERVO_TAU,
     P_SPOOL_DOWN,
     P_SPOOL_UP,
+    P_TABLES,
     P_THRUST_IDLE,
     P_THRUST_MAX,
     STOP_REASONS,
@@ -51,7 +52,7 @@ from gffsim.dynamics.kernel import (
     still_air,
 )
 from gffsim.dynamics.longitudinal import STATE_NAMES
-from gffsim.errors import InputError
+from gffsim.errors import InputError, shown
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
 from gffsim.integrator import (
     SERVO_STEP_LAGS,
@@ -174,6 +175,14 @@ def _parameters(aircraft: Aircraft | Sequence[Aircraft]) -> NDArray[np.float64]:
     rows = [kernel_parameters(a) for a in aircraft]
     if not rows:
         raise InputError("simulate_batch needs at least one aircraft")
+    for k, row in enumerate(rows[1:], start=1):  # a batch flies one set of tables
+        if row.shape != rows[0].shape or not np.array_equal(
+            row[:, P_TABLES:], rows[0][:, P_TABLES:]
+        ):
+            raise InputError(
+                f"simulate_batch: the aerodynamic tables of aircraft {k} ('{shown(aircraft[k].name)}') "
+                "differ from those of aircraft 0; a batch shares one set of tables (or none)"
+            )
     return np.vstack(rows)
 
 
