@@ -175,13 +175,13 @@ def _parameters(aircraft: Aircraft | Sequence[Aircraft]) -> NDArray[np.float64]:
     rows = [kernel_parameters(a) for a in aircraft]
     if not rows:
         raise InputError("simulate_batch needs at least one aircraft")
+    first = rows[0][:, P_TABLES:]
     for k, row in enumerate(rows[1:], start=1):  # a batch flies one set of tables
-        if row.shape != rows[0].shape or not np.array_equal(
-            row[:, P_TABLES:], rows[0][:, P_TABLES:]
-        ):
+        if row.shape != rows[0].shape or not np.array_equal(row[:, P_TABLES:], first):
+            name = shown(aircraft[k].name)
             raise InputError(
-                f"simulate_batch: the aerodynamic tables of aircraft {k} ('{shown(aircraft[k].name)}') "
-                "differ from those of aircraft 0; a batch shares one set of tables (or none)"
+                f"simulate_batch: the aerodynamic tables of aircraft {k} ('{name}') differ from "
+                "those of aircraft 0; a batch shares one set of tables (or none)"
             )
     return np.vstack(rows)
 
