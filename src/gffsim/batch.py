@@ -79,6 +79,9 @@ STEP_RANGE_S = (1e-4, 0.05)  # fixed step [s]: 0.1 ms to 50 ms
 MAX_AIRCRAFT = 1_000_000  # per call; memory is about 300 B each plus histories
 MAX_GRID_STEPS = 10_000_000  # steps of one flight
 MAX_HISTORY_BYTES = 2 * 2**30
+MAX_PARAMETER_BYTES = 2**30
+"""Largest parameter array of one call [bytes]: 1 GiB (a table of 40 knots puts some 300
+numbers in each aircraft's row)."""
 _CHUNK = 1024  # aircraft per call of the loop (bounds the turbulence arrays)
 _REASONS = (*STOP_REASONS, "diverged (a state became infinite or NaN)")
 
@@ -392,6 +395,12 @@ def simulate_batch(
         raise InputError(f"{count} aircraft: the limit per call is {MAX_AIRCRAFT}")
     if params.shape[0] not in (1, count):
         raise InputError(f"{params.shape[0]} aircraft but {count} starts")
+    if count * params.shape[1] * 8 > MAX_PARAMETER_BYTES:  # the tables ride in every row
+        most = MAX_PARAMETER_BYTES // (params.shape[1] * 8)
+        raise InputError(
+            f"{count} aircraft with {params.shape[1]} parameters each (their tables included) "
+            f"need {count * params.shape[1] * 8 / 2**20:.0f} MiB; fly at most {most} per call"
+        )
     params = np.ascontiguousarray(np.broadcast_to(params, (count, params.shape[1])))
     states, base = _starts(start, base_inputs, count)
     _check_limits_at_start(params, states, float(ground_altitude_m), float(min_airspeed_mps))

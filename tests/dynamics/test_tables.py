@@ -13,6 +13,7 @@ from gffsim.aero import aero_coefficients, coefficient_slopes, max_lift
 from gffsim.aircraft import AeroTables
 from gffsim.dynamics.kernel import coefficients, kernel_parameters
 from gffsim.dynamics.tables import pack, tabulated, tabulated_one
+from gffsim.errors import InputError
 
 ALPHA_DEG = np.array([-10.0, -6.0, -2.0, 0.0, 3.0, 7.0, 12.0, 16.0, 18.0, 21.0, 26.0, 35.0])
 # a lift curve with a stall at 18 deg and a flat post-stall shelf (monotone pieces, one turn)
@@ -192,3 +193,23 @@ def test_stall_and_beyond_fly_to_the_tables_end(gff14, stall_tables):
     assert "alpha above" in linear.stop_reason and linear.time_s[-1] < 1.0
     assert stalled.completed
     assert np.max(stalled.states[:, 1]) > math.radians(19.0)
+
+
+def test_a_batch_flies_one_set_of_tables(gff14, stall_tables):
+    t = trim(gff14, 30.0, 100.0)
+    with pytest.raises(InputError, match=r"aircraft 1 \('gff14'\) differ from those of aircraft 0"):
+        simulate_batch([gff14, gff14.replace(aero_tables=stall_tables)], [t, t], 1.0)
+
+
+def test_the_memory_of_a_tabulated_batch_is_bounded_before_it_is_allocated(
+    gff14, stall_tables, monkeypatch
+):
+    import gffsim.batch as batch_module
+
+    a = gff14.replace(aero_tables=stall_tables)
+    width = len(kernel_parameters(a)[0])  # 27 + 6 + 7 x 12 knots = 117
+    assert width == 27 + 6 + 7 * 12
+    monkeypatch.setattr(batch_module, "MAX_PARAMETER_BYTES", 100 * width * 8)
+    t = trim(a, 30.0, 100.0)
+    with pytest.raises(InputError, match=r"101 aircraft with 117 parameters .* at most 100 per"):
+        simulate_batch(a, [t] * 101, 1.0)
