@@ -81,6 +81,8 @@ from gffsim.vehicle import FlightTestSetup, VehicleLayout, vehicle_rates, vehicl
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from gffsim.pilot.design import Pilot, PilotDesign
+
 __all__ = [
     "CSV_COLUMNS",
     "DEFAULT_ATOL",
@@ -144,6 +146,9 @@ class SimulationResult:
         or ``"none"``.
     setup
         The flight-test setup of the run (engine, servo, turbulence, sensors...).
+    pilot
+        The pilot that flew the run (:class:`gffsim.pilot.PilotDesign`), or None for fixed
+        controls.
     extra
         Further output columns, shape ``(n,)`` each, in CSV order after :data:`CSV_COLUMNS`:
         always ``nz_g`` (normal load factor [g]); with a flight-test setup also servo and
@@ -162,6 +167,7 @@ class SimulationResult:
     duration_s: float = math.nan
     maneuver: str = "none"
     setup: FlightTestSetup = field(default_factory=FlightTestSetup)
+    pilot: PilotDesign | None = None
 
     @property
     def completed(self) -> bool:
@@ -207,6 +213,8 @@ class SimulationResult:
             words.append("elevator servo")
         if parts.sensors:
             words.append(f"{len(parts.sensors)} sensors")
+        if self.pilot is not None:
+            words.append(self.pilot.pilot.describe())
         if s.seed is not None and (s.turbulence is not None or parts.sensors):
             words.append(f"seed {s.seed}")
         return ", ".join(words)
@@ -517,6 +525,7 @@ def simulate(
     atol: ArrayLike | None = None,
     min_airspeed_mps: float = 5.0,
     ground_altitude_m: float = 0.0,
+    pilot: Pilot | PilotDesign | None = None,
 ) -> SimulationResult:
     """Simulate the aircraft from a trim (or a given state) with elevator and thrust inputs.
 
@@ -565,6 +574,14 @@ def simulate(
     ground_altitude_m
         Altitude of the ground [m]; descending through it stops the run. A run may start on the
         ground (a trim at 0 m) but not below it.
+    pilot
+        A pilot in the loop (:class:`gffsim.pilot.Pilot`, designed here at the trim with the
+        setup's servo and engine, or a :class:`gffsim.pilot.PilotDesign`): it holds the trim's
+        attitude, airspeed and altitude, and is hands-off from the manoeuvre's first switch
+        until ``hands_off_s`` after its last (its commands and integrators held; the
+        manoeuvre adds to them). Needs a trim start and method ``"rk4"``. The output gains
+        the columns ``pilot_elevator_rad`` and ``pilot_throttle`` (``pilot_thrust_N``
+        without an engine), the pilot's increments over the trim.
 
     Returns
     -------
@@ -608,6 +625,13 @@ def simulate(
         )
     setup = setup if setup is not None else FlightTestSetup()
     trim_result = start if isinstance(start, TrimResult) else None
+    if pilot is not None:
+        if trim_result is None:
+            raise InputError("a pilot needs a trim to start from (its references)")
+        if adaptive:
+            raise InputError("a pilot flies with method 'rk4' (its loop samples on the grid)")
+        if base_inputs is not None:
+            raise InputError("a pilot holds the trim's inputs: give no base_inputs with it")
     if trim_result is not None:
         x0 = trim_result.state
         u_base = trim_result.inputs if base_inputs is None else np.asarray(base_inputs, float)
@@ -642,11 +666,17 @@ def simulate(
         return (u_base[Input.ELEVATOR] + elevator_signal(time_s), power_base + power_signal(time_s))
 
     layout = VehicleLayout.of(setup)
+    design = None
+    pilot_times = np.empty(0)
+    if pilot is not None and trim_result is not None:
+        design = _pilot_design(aircraft, trim_result, pilot, parts)
+        pilot_times = np.arange(0.0, duration_s, design.period_s)
     switch_times = _switch_times(
         elevator_signal.breakpoints_s,
         power_signal.breakpoints_s,
         [b for g in setup.gusts for b in g.breakpoints_s]
         + ([setup.turbulence_ramp_s] if setup.turbulence is not None else []),
+        pilot_times,
     )
     inner = switch_times[(switch_times > 0) & (switch_times < duration_s)]
     edges = np.concatenate(([0.0], inner, [duration_s]))
@@ -708,6 +738,31 @@ def simulate(
         # with every output sample on a step end (and no sensor reading between), the loop
         # keeps only the last step's stages, for a stop
         every_stage = bool(parts.sensors) or not _on_grid(sample_times, grid)
+    if steps_per_span is not None and design is not None:
+        trajectory, stop_reason, stop_time, pilot_out = _integrate_piloted(
+            aircraft,
+            design,
+            (elevator_signal, power_signal),
+            grid,
+            (x0, float(u_base[Input.ELEVATOR]), float(u_base[Input.THRUST])),
+            wind,
+            events,
+            duration_s,
+            (ground_altitude_m, min_airspeed_mps),
+            layout.fuel is not None,
+            every_stage=every_stage,
+        )
+        pilot_elevator = Sampled(pilot_times, pilot_out[:, 0], source="pilot")
+        pilot_power = Sampled(pilot_times, pilot_out[:, 1], source="pilot")
+        manoeuvre_commands = commands
+
+        def commands(  # the manoeuvre's commands plus the pilot's
+            time_s: NDArray[np.float64],
+        ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+            elevator_cmd, power_cmd = manoeuvre_commands(time_s)
+            return elevator_cmd + pilot_elevator(time_s), power_cmd + pilot_power(time_s)
+
+    elif steps_per_span is not None:
         trajectory, stop_reason, stop_time = _integrate_compiled(
             aircraft,
             layout,
@@ -742,6 +797,10 @@ def simulate(
         )
 
     signals = signals_at(sample_times)
+    if design is not None:
+        signals["pilot_elevator_rad"] = pilot_elevator(sample_times)
+        power_name = "pilot_throttle" if design.engine else "pilot_thrust_N"
+        signals[power_name] = pilot_power(sample_times)
     states = np.column_stack([signals.pop(name) for name in STATE_NAMES])
     inputs = np.column_stack([signals.pop(name) for name in INPUT_NAMES])
     streams = np.random.SeedSequence(_child_seed(setup.seed, 1)).spawn(max(len(parts.sensors), 1))
@@ -770,6 +829,7 @@ def simulate(
         duration_s=float(duration_s),
         maneuver=maneuver,
         setup=setup,
+        pilot=design,
     )
 
 
@@ -1041,6 +1101,104 @@ def _integrate_compiled(
     # the kernel's limits are the events, in the same order (fuel last, when it burns)
     reached = [j for j in range(len(events)) if fired & (1 << j)]
     return (trajectory, *_stop_within_last_step(trajectory, events, reached))
+
+
+def _pilot_design(
+    aircraft: Aircraft, trim: TrimResult, pilot: Pilot | PilotDesign, parts: Any
+) -> PilotDesign:
+    """The pilot designed at the trim with the run's servo and engine (or the one given,
+    checked against them)."""
+    from gffsim.pilot.design import Pilot, design_pilot
+
+    servo, engine = parts.actuator is not None, parts.engine is not None
+    if isinstance(pilot, Pilot):
+        return design_pilot(aircraft, trim, pilot, engine=engine, servo=servo)
+    if (pilot.servo, pilot.engine) != (servo, engine):
+        raise InputError(
+            f"the pilot was designed with servo {pilot.servo} and engine {pilot.engine}; this "
+            f"run flies servo {servo} and engine {engine}"
+        )
+    return pilot
+
+
+def _hands_off(
+    signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
+    pilot_times: NDArray[np.float64],
+    hands_off_s: float,
+) -> NDArray[np.int64]:
+    """1 at the pilot's samples in the manoeuvre's window: from its first switch to
+    ``hands_off_s`` after its last."""
+    switches = [float(t) for signal in signals if not signal.is_zero for t in signal.breakpoints_s]
+    if not switches:
+        return np.zeros(pilot_times.size, dtype=np.int64)
+    start, end = min(switches), max(switches) + hands_off_s
+    return ((pilot_times >= start) & (pilot_times < end)).astype(np.int64)
+
+
+def _integrate_piloted(
+    aircraft: Aircraft,
+    design: PilotDesign,
+    signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
+    grid_s: NDArray[np.float64],
+    start: tuple[NDArray[np.float64], float, float],
+    wind: WindField | None,
+    events: list[_Event],
+    duration_s: float,
+    limits: tuple[float, float],
+    burn_fuel: bool,
+    every_stage: bool = True,
+) -> tuple[_FixedStepTrajectory, str, float, NDArray[np.float64]]:
+    """:func:`_integrate_compiled` with the pilot in the loop (:func:`gffsim.pilot.loop.
+    fly_piloted`); also returns the pilot's increments at its samples ``(J, 2)``."""
+    from gffsim import _numba
+    from gffsim.integrator import stage_commands
+    from gffsim.pilot.loop import fly_piloted
+
+    steps = grid_s.size - 1
+    commands = np.empty((steps, 3, 2))
+    commands[:, :, 0] = stage_commands(signals[0], grid_s)
+    commands[:, :, 1] = stage_commands(signals[1], grid_s)
+    gusts = None
+    if wind is not None:
+        times = np.empty(2 * steps + 1)
+        times[0::2], times[1::2] = grid_s, 0.5 * (grid_s[:-1] + grid_s[1:])
+        gusts = np.column_stack(wind(times))
+    pilot_times = np.arange(0.0, duration_s, design.period_s)
+    sample_step = np.searchsorted(grid_s, pilot_times - 1e-9 * design.period_s)
+    if not np.allclose(grid_s[sample_step], pilot_times, rtol=0, atol=1e-9 * design.period_s):
+        raise RuntimeError("the pilot's samples are not on the step grid")
+    frozen = _hands_off(signals, pilot_times, design.pilot.hands_off_s)
+    x0, elevator0, thrust0 = start
+    vehicle = (design.servo, design.engine, burn_fuel)
+    states, stages, flown, fired, pilot_out = fly_piloted(
+        np.array(kernel_row(aircraft), dtype=float),
+        np.concatenate((x0, [elevator0, thrust0, 0.0])),
+        np.array(design.references[3:5], dtype=float),
+        grid_s,
+        commands,
+        gusts,
+        limits,
+        (sample_step, frozen),
+        design,
+        compiled=_numba.available(),
+        vehicle=vehicle,
+        every_stage=every_stage,
+    )
+    columns = [*range(len(State)), *(6 + j for j in range(3) if vehicle[j])]
+    states, stages = states[:, columns], stages[:, :, columns]
+    if fired < 0:
+        raise NoSolutionError(
+            f"the simulation diverged near t = {grid_s[flown]:.6g} s: a state became infinite "
+            "or NaN (the model's figures are far outside a flying aircraft's)"
+        )
+    trajectory = _FixedStepTrajectory(
+        grid_s[: flown + 1], states, stages, last_only=not every_stage
+    )
+    if fired == 0:
+        return trajectory, COMPLETED, float(duration_s), pilot_out
+    reached = [j for j in range(len(events)) if fired & (1 << j)]
+    reason, stop_s = _stop_within_last_step(trajectory, events, reached)
+    return trajectory, reason, stop_s, pilot_out
 
 
 def _wrap_at_commas(text: str, *, width: int, indent: str) -> list[str]:

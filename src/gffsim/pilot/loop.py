@@ -1,0 +1,307 @@
+"""The closed-loop flight: the pilot of :mod:`gffsim.pilot.design` flying the RK4 kernel.
+
+:func:`pilot_loop` is written in the form numba compiles (:mod:`gffsim._numba`) and plain
+Python runs, like :func:`gffsim.integrator.path_loop`, whose steps it takes: the kernel's
+:func:`~gffsim.dynamics.kernel.rk4_step` over a grid whose step ends include every sample of
+the pilot. At each sample the pilot reads the vehicle state (the true state: no sensor noise),
+computes its commands and holds them until the next sample (zero-order hold).
+
+Hands-off: while a sample is marked frozen (the manoeuvre's window), the pilot's commands stay
+where they were at the window's start and its integrators (and its delay line) are held; the
+manoeuvre adds to those commands. After the window the pilot takes the aircraft back from
+where it is.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from functools import cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gffsim.dynamics.kernel import (
+    P_ELEVATOR_MAX,
+    P_ELEVATOR_MIN,
+    P_THRUST_IDLE,
+    P_THRUST_MAX,
+    VEHICLE_STATES,
+    flow,
+    limit_margins,
+    local_density,
+    rk4_step,
+)
+
+__all__ = ["fly_piloted", "pilot_loop"]
+
+_STATES = VEHICLE_STATES
+_LIMITS = 5
+
+
+def pilot_loop(
+    p: Any,
+    z0: Any,
+    base: Any,
+    grid: Any,
+    commands: Any,
+    wind: Any,
+    windy: bool,
+    vehicle: Any,
+    ground_m: float,
+    min_airspeed_mps: float,
+    sample_step: Any,
+    frozen: Any,
+    crossover: bool,
+    gains: Any,
+    outer: Any,
+    references: Any,
+    delay: int,
+    work: Any,
+    states: Any,
+    stages: Any,
+    pilot_out: Any,
+) -> Any:
+    """Fly one aircraft with the pilot over the grid, keeping every step (compiled by numba).
+
+    Parameters
+    ----------
+    p, z0, base, grid, commands, wind, windy, vehicle, ground_m, min_airspeed_mps
+        As for :func:`gffsim.integrator.path_loop`; ``commands`` are the manoeuvre's
+        increments, to which the pilot's add.
+    sample_step
+        The grid step at whose start each sample of the pilot is taken, increasing, shape
+        ``(J,)``.
+    frozen
+        1 where the sample falls in the hands-off window, else 0, shape ``(J,)``.
+    crossover
+        True for the crossover pilot, False for the hold (:class:`~gffsim.pilot.PilotDesign`).
+    gains, outer
+        The design's gains, shape ``(2, m)`` each.
+    references
+        The design's references (:attr:`~gffsim.pilot.PilotDesign.references`), shape ``(8,)``.
+    delay
+        The delay line's length in samples.
+    work
+        Scratch, shape ``(m,)``: the loop state x, whose entries from 5 + servo + engine on
+        (the integrators and the delay line) carry the pilot's memory.
+    states, stages
+        Filled in as by :func:`gffsim.integrator.path_loop`.
+    pilot_out
+        Filled in: the pilot's elevator [rad] and power increments over ``base`` at each
+        sample, shape ``(J, 2)``.
+
+    Returns
+    -------
+    tuple
+        ``(steps, fired)`` as :func:`gffsim.integrator.path_loop` returns.
+    """
+    n = grid.shape[0] - 1
+    m = work.shape[0]
+    servo, engine = vehicle[0], vehicle[1]
+    plant = 5 + servo + engine
+    period = grid[sample_step[1]] - grid[sample_step[0]] if sample_step.shape[0] > 1 else 0.0
+    z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], z0[6], z0[7], z0[8])
+    for j in range(_STATES):
+        states[0, j] = z0[j]
+    for j in range(m):
+        work[j] = 0.0
+    gust_u = (0.0, 0.0, 0.0)
+    gust_w = (0.0, 0.0, 0.0)
+    density = local_density(z[4])
+    sample = 0
+    samples = sample_step.shape[0]
+    pilot_e = 0.0
+    pilot_p = 0.0
+    low_e = p[P_ELEVATOR_MIN] - base[0]
+    high_e = p[P_ELEVATOR_MAX] - base[0]
+    low_p = -math.inf
+    high_p = math.inf
+    if not engine:  # thrust itself: between idle and maximum
+        low_p = p[P_THRUST_IDLE] - base[1]
+        high_p = p[P_THRUST_MAX] - base[1]
+    for k in range(n):
+        if sample < samples and sample_step[sample] == k:
+            if frozen[sample] == 0:
+                # the loop state: deviations from the trim, then the pilot's memory
+                work[0] = z[0] - references[1]
+                work[1] = z[1] - references[5]
+                work[2] = z[2] - references[0]
+                work[3] = z[3]
+                work[4] = z[4] - references[2]
+                column = 5
+                if servo:
+                    work[column] = z[6] - references[6]
+                    column += 1
+                if engine:
+                    work[column] = z[7] - references[7]
+                if not crossover:
+                    u_e = 0.0
+                    u_p = 0.0
+                    for j in range(m):
+                        u_e -= gains[0, j] * work[j]
+                        u_p -= gains[1, j] * work[j]
+                else:
+                    target = 0.0
+                    u_p = 0.0
+                    for j in range(m):
+                        target -= outer[0, j] * work[j]
+                        u_p -= outer[1, j] * work[j]
+                    output = gains[0, 0] * (target - work[2]) + gains[0, 1] * work[3]
+                    if delay > 0:
+                        tail = plant + 2 + delay - 1
+                        u_e = work[tail]
+                        for j in range(tail, plant + 2, -1):
+                            work[j] = work[j - 1]
+                        work[plant + 2] = output
+                    else:
+                        u_e = output
+                work[plant] += period * work[4]  # I_h, after the commands used it
+                work[plant + 1] += period * work[0]  # I_V
+                pilot_e = min(max(u_e, low_e), high_e)
+                pilot_p = min(max(u_p, low_p), high_p)
+            else:  # hands-off: the commands held, the memory too; the line holds the hand
+                for j in range(plant + 2, m):
+                    work[j] = pilot_e
+            pilot_out[sample, 0] = pilot_e
+            pilot_out[sample, 1] = pilot_p
+            sample += 1
+        step = grid[k + 1] - grid[k]
+        elevator = (
+            base[0] + pilot_e + commands[k, 0, 0],
+            base[0] + pilot_e + commands[k, 1, 0],
+            base[0] + pilot_e + commands[k, 2, 0],
+        )
+        power = (
+            base[1] + pilot_p + commands[k, 0, 1],
+            base[1] + pilot_p + commands[k, 1, 1],
+            base[1] + pilot_p + commands[k, 2, 1],
+        )
+        if windy:
+            gust_u = (wind[2 * k, 0], wind[2 * k + 1, 0], wind[2 * k + 2, 0])
+            gust_w = (wind[2 * k, 1], wind[2 * k + 1, 1], wind[2 * k + 2, 1])
+        z, k1, k2, k3, k4 = rk4_step(
+            z, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
+        )
+        density = local_density(z[4])
+        total = 0.0
+        kept = k % stages.shape[0]
+        for j in range(_STATES):
+            states[k + 1, j] = z[j]
+            stages[kept, 0, j] = k1[j]
+            stages[kept, 1, j] = k2[j]
+            stages[kept, 2, j] = k3[j]
+            stages[kept, 3, j] = k4[j]
+            total += z[j]
+        if not math.isfinite(total):
+            return k + 1, -1
+        air = flow(z, gust_u[2], gust_w[2], windy)
+        margins = limit_margins(z, air, ground_m, min_airspeed_mps, vehicle[2], p)
+        fired = 0
+        for j in range(_LIMITS):
+            if margins[j] <= 0.0:
+                fired |= 1 << j
+        if fired:
+            return k + 1, fired
+    return n, 0
+
+
+@cache
+def _compiled_loop() -> Any:
+    """The numba copy of :func:`pilot_loop`: gffsim._numba's when it lists the loop, else a
+    copy made here whose callees are gffsim._numba's compiled kernel (not cached on disk)."""
+    from gffsim import _numba
+
+    kernel = _numba.compiled()
+    if hasattr(kernel, "pilot_loop"):
+        return kernel.pilot_loop
+    import numba
+
+    callees = ("rk4_step", "flow", "limit_margins", "local_density")
+    namespace = {**globals(), **{name: getattr(kernel, name) for name in callees}}
+    clone = types.FunctionType(pilot_loop.__code__, namespace, "pilot_loop")
+    return numba.njit(cache=False)(clone)
+
+
+def fly_piloted(
+    p: NDArray[np.float64],
+    z0: NDArray[np.float64],
+    base: NDArray[np.float64],
+    grid: NDArray[np.float64],
+    commands: NDArray[np.float64],
+    wind: NDArray[np.float64] | None,
+    limits: tuple[float, float],
+    samples: tuple[NDArray[np.int64], NDArray[np.int64]],
+    design: Any,
+    *,
+    compiled: bool,
+    vehicle: tuple[bool, bool, bool],
+    every_stage: bool = True,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int, int, NDArray[np.float64]]:
+    """Fly one aircraft with :func:`pilot_loop`, compiled by numba or as plain Python.
+
+    Parameters
+    ----------
+    p, z0, base, grid, commands
+        As for :func:`gffsim.integrator.fly_path`.
+    wind
+        Gusts at the step ends and middles, shape ``(2 n + 1, 2)`` [m/s], or None.
+    limits
+        Ground altitude [m] and airspeed floor [m/s].
+    samples
+        ``(sample_step, frozen)`` of :func:`pilot_loop`.
+    design
+        The :class:`~gffsim.pilot.PilotDesign`.
+    compiled
+        Use the numba copy.
+    vehicle
+        ``(servo, engine, burn_fuel)``.
+    every_stage
+        Keep every step's stage derivatives, or the last step's only.
+
+    Returns
+    -------
+    tuple
+        States, stages, steps flown, the stop bit mask (as
+        :func:`gffsim.integrator.fly_path`), and the pilot's increments at each sample
+        ``(J, 2)``.
+    """
+    steps = grid.size - 1
+    states = np.empty((steps + 1, _STATES))
+    stages = np.empty((steps if every_stage else min(steps, 1), 4, _STATES))
+    sample_step, frozen = samples
+    pilot_out = np.zeros((sample_step.size, 2))
+    arguments = (
+        np.ascontiguousarray(p, dtype=float),
+        np.ascontiguousarray(z0, dtype=float),
+        np.ascontiguousarray(base, dtype=float),
+        np.ascontiguousarray(grid, dtype=float),
+        np.ascontiguousarray(commands, dtype=float),
+        np.ascontiguousarray(wind) if wind is not None else np.empty((0, 2)),
+        wind is not None,
+        tuple(bool(v) for v in vehicle),
+        float(limits[0]),
+        float(limits[1]),
+        np.ascontiguousarray(sample_step, dtype=np.int64),
+        np.ascontiguousarray(frozen, dtype=np.int64),
+        design.pilot.kind == "crossover",
+        np.ascontiguousarray(design.gains, dtype=float),
+        np.ascontiguousarray(design.outer, dtype=float),
+        np.array(design.references, dtype=float),
+        int(design.pilot.delay_samples),
+        np.zeros(design.gains.shape[1]),
+        states,
+        stages,
+        pilot_out,
+    )
+    if compiled:
+        flown, fired = _compiled_loop()(*arguments)
+    else:
+        with np.errstate(all="ignore"):
+            flown, fired = pilot_loop(*arguments)
+    if every_stage:
+        stages = stages[:flown]
+    elif flown > 0:
+        stages = stages[:1]
+    return states[: flown + 1], stages, int(flown), int(fired), pilot_out
