@@ -71,6 +71,17 @@ _AIRCRAFT_FIELD: dict[str, str] = {
 PARAMETER_FIELDS: tuple[str, ...] = tuple(_AIRCRAFT_FIELD)
 """The model-file fields a parameter set may hold, dotted (``"aerodynamics.CD0"``)."""
 
+# the tables of [aerodynamics.tables] and the linear terms each replaces (AeroTables fields)
+_REPLACED_BY_TABLE: dict[str, tuple[str, tuple[str, ...]]] = {
+    "lift": ("CL", ("cl0", "cl_alpha_per_rad")),
+    "drag": ("CD", ("cd0", "oswald_efficiency")),
+    "pitching_moment": ("Cm", ("cm0", "cm_alpha_per_rad")),
+    "pitching_moment_elevator": (
+        "Cm_elevator",
+        ("cm0", "cm_alpha_per_rad", "cm_delta_e_per_rad"),
+    ),
+}
+
 MAX_BATCH = 100_000
 """Most aircraft in one batch [-]: each row builds an aircraft object (about 60 us each here,
 so 6 s for the most)."""
@@ -308,7 +319,13 @@ class ParameterSet:
         -------
         numpy.ndarray
             Shape ``(p,)`` for one aircraft, ``(N, p)`` for a batch [SI, rad].
+
+        Raises
+        ------
+        InputError
+            For a parameter whose term the aircraft's tables replace (:meth:`check_tables`).
         """
+        self.check_tables(aircraft)
         values = [
             np.asarray(_aircraft_value(aircraft, p.attribute), dtype=float)
             for p in self._parameters
@@ -374,7 +391,8 @@ class ParameterSet:
         Raises
         ------
         InputError
-            For a bad theta (see :meth:`check`) or a batch as the base.
+            For a bad theta (see :meth:`check`), a batch as the base, or a parameter whose
+            term the base's tables replace (:meth:`check_tables`).
         """
         values = self.check(theta)
         if values.ndim != 1:
@@ -421,9 +439,40 @@ class ParameterSet:
                 raise InputError(f"row {k} of theta: {error}") from None
         return stack_aircraft(aircraft)
 
-    @staticmethod
-    def _check_base(base: Aircraft) -> None:
+    def check_tables(self, aircraft: Aircraft) -> None:
+        """Refuse a parameter whose term the aircraft's tables replace.
+
+        A tabulated coefficient is flown in place of its linear expression
+        (:class:`gffsim.aircraft.AeroTables`): with a C_L table, C_L0 and C_L_alpha change
+        nothing, so varying or identifying them would be meaningless. C_m_q always stays;
+        C_m_delta_e stays with a C_m(alpha) table, C_D0 and e with no C_D table.
+
+        Parameters
+        ----------
+        aircraft
+            The aircraft (or batch) the parameters are read from or written to.
+
+        Raises
+        ------
+        InputError
+            One line naming the parameter and the table that replaces it.
+        """
+        tables = getattr(aircraft, "aero_tables", None)
+        if tables is None:
+            return
+        for parameter in self._parameters:
+            for axis in tables.axes:
+                key, replaced = _REPLACED_BY_TABLE[axis]
+                if parameter.attribute in replaced:
+                    raise InputError(
+                        f"parameter {parameter.name}: aircraft '{shown(aircraft.name)}' has the "
+                        f"table [aerodynamics.tables] {key}, which replaces it; hold it fixed "
+                        "(the table is what is flown)"
+                    )
+
+    def _check_base(self, base: Aircraft) -> None:
         if not isinstance(base, Aircraft):
             raise InputError(f"the base must be an Aircraft, not {type(base).__name__}")
         if np.ndim(base.mass_kg) != 0:
             raise InputError("the base must be a single aircraft, not a batch")
+        self.check_tables(base)

@@ -425,7 +425,8 @@ def minimum_drag_airspeed_mps(aircraft: Aircraft, altitude_m: float) -> float:
     """Level-flight speed of minimum drag, where induced drag equals C_D0 (polar of eq 17).
 
     C_L* = sqrt(C_D0 / k) with k = 1 / (pi e AR), and V = sqrt(2 m g / (rho S C_L*))
-    (e.g. Anderson, *Aircraft Performance and Design*, 1999, §5.4). The thrust component along
+    (e.g. Anderson, *Aircraft Performance and Design*, 1999, §5.4). With a lift or drag table,
+    C_L* is where the tables' C_L / C_D is largest, below the stall. The thrust component along
     the lift is neglected. Used as the default reference speed of the similarity comparison.
 
     Parameters
@@ -447,10 +448,15 @@ def minimum_drag_airspeed_mps(aircraft: Aircraft, altitude_m: float) -> float:
         :data:`AIRSPEED_RANGE_MPS` (then give the speed instead).
     """
     density = float(isa(altitude_m).density_kgpm3)
-    if not aircraft.aero.cd0 > 0:
+    tables = aircraft.aero_tables
+    tabulated = tables is not None and (tables.lift is not None or tables.drag is not None)
+    if tabulated:
+        cl_star = _tabulated_best_lift(aircraft)
+    elif not aircraft.aero.cd0 > 0:
         raise InputError(f"{aircraft.name}: C_D0 = {aircraft.aero.cd0:g} has no minimum-drag speed")
     with np.errstate(all="ignore"):  # extreme model values: judged by the range check below
-        cl_star = math.sqrt(aircraft.aero.cd0 / aircraft.induced_drag_factor)
+        if not tabulated:
+            cl_star = math.sqrt(aircraft.aero.cd0 / aircraft.induced_drag_factor)
         weight = aircraft.mass_kg * GRAVITY_MPS2
         speed = float(np.sqrt(2.0 * weight / np.float64(density * aircraft.wing_area_m2 * cl_star)))
     low, high = AIRSPEED_RANGE_MPS
@@ -460,6 +466,48 @@ def minimum_drag_airspeed_mps(aircraft: Aircraft, altitude_m: float) -> float:
             f"outside {low:g} to {high:g} m/s; give the airspeed"
         )
     return speed
+
+
+_BEST_LIFT_GRID = 801  # alphas of the scan for the best C_L / C_D of tables, then a root
+
+
+def _tabulated_best_lift(aircraft: Aircraft) -> float:
+    """C_L at the largest C_L / C_D of tabulated aerodynamics, on the front of the lift curve.
+
+    The minimum drag in level flight, D = W C_D / C_L, is where d(C_L / C_D)/dalpha =
+    (C_L' C_D - C_L C_D') / C_D^2 is zero: scanned over the alpha range up to C_L,max
+    (:func:`gffsim.aero.max_lift`), then the root of C_L' C_D - C_L C_D' by Brent's method
+    (:func:`gffsim.aero.coefficient_slopes` for the slopes). For tables sampled from the polar
+    of eq 17 this is C_L* = sqrt(C_D0 / k).
+    """
+    from scipy.optimize import brentq
+
+    from gffsim.aero import aero_coefficients, coefficient_slopes, max_lift
+
+    stall = max_lift(aircraft)
+    high = aircraft.alpha_max_rad if stall is None else min(stall[1], aircraft.alpha_max_rad)
+    alpha = np.linspace(aircraft.alpha_min_rad, high, _BEST_LIFT_GRID)
+    c = aero_coefficients(alpha, 0.0, 1.0, 0.0, aircraft)
+    usable = (c.lift > 0) & (c.drag > 0)
+    if not np.any(usable):
+        raise InputError(
+            f"{aircraft.name}: its tables give no positive C_L with positive C_D below the stall, "
+            "so no minimum-drag speed; give the airspeed"
+        )
+    ratio = np.where(usable, c.lift / np.where(usable, c.drag, 1.0), -np.inf)
+    k = int(np.argmax(ratio))
+
+    def turning(a: float) -> float:
+        here = aero_coefficients(a, 0.0, 1.0, 0.0, aircraft)
+        slopes = coefficient_slopes(a, 0.0, aircraft)
+        return float(slopes.lift_per_rad * here.drag - here.lift * slopes.drag_per_rad)
+
+    best = float(alpha[k])
+    if 0 < k < alpha.size - 1 and usable[k - 1]:
+        lo, hi = float(alpha[k - 1]), float(alpha[k + 1])
+        if turning(lo) > 0 > turning(hi):
+            best = brentq(turning, lo, hi, xtol=1e-14)
+    return float(aero_coefficients(best, 0.0, 1.0, 0.0, aircraft).lift)
 
 
 @dataclass(frozen=True)

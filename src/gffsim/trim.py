@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gffsim.aero import aero_coefficients
+from gffsim.aero import aero_coefficients, max_lift
 from gffsim.aircraft.model import Aircraft, stack_aircraft
 from gffsim.atmosphere import GRAVITY_MPS2, MAX_ALTITUDE_M, MIN_ALTITUDE_M, isa
 from gffsim.dynamics.longitudinal import Input, State, longitudinal_derivatives
@@ -217,16 +217,59 @@ def _thrust_and_elevator(
     coeff = aero_coefficients(alpha, 0.0, airspeed, 0.0, aircraft)
     weight = aircraft.mass_kg * GRAVITY_MPS2
     thrust = (qs * coeff.drag + weight * np.sin(gamma)) / np.cos(alpha)  # eq 9
-    d = aircraft.aero
-    elevator = (
-        -(  # eq 12 with qdot = 0 and q = 0
-            d.cm0
-            + d.cm_alpha_per_rad * alpha
-            + thrust * aircraft.thrust_offset_z_m / (qs * aircraft.mean_chord_m)
-        )
-        / d.cm_delta_e_per_rad
-    )
+    thrust_moment = thrust * aircraft.thrust_offset_z_m / (qs * aircraft.mean_chord_m)  # eq 12
+    tables = aircraft.aero_tables
+    if tables is not None and tables.pitching_moment_elevator is not None:
+        elevator = _tabulated_elevator(alpha, aircraft, airspeed, -thrust_moment)
+    else:
+        # eq 12 with qdot = 0 and q = 0: C_m(alpha, 0) + C_m_delta_e delta_e + F_T Z_E / (q S c)
+        # = 0, the static C_m(alpha, 0) the aircraft's (C_m0 + C_m_alpha alpha, or its table)
+        elevator = -(coeff.pitching_moment + thrust_moment) / aircraft.aero.cm_delta_e_per_rad
     return np.asarray(thrust), np.asarray(elevator)
+
+
+def _tabulated_elevator(
+    alpha: _Values, aircraft: Aircraft, airspeed: _Values, moment: _Values
+) -> NDArray[np.float64]:
+    """The elevator [rad] whose tabulated C_m(alpha, delta_e) is ``moment`` at ``alpha``.
+
+    C_m(alpha, delta_e) is linear in delta_e between the table's elevator knots (and along the
+    end segments beyond them), so in the segment that brackets ``moment`` the elevator is exact:
+    delta_e = e_i + (C_m* - C_i) / (C_i+1 - C_i) (e_i+1 - e_i). Of several such segments the
+    one nearest zero deflection is taken; with none (a flat table) the linear C_m_delta_e of
+    the model file gives the start that the Newton polish of the trim then corrects.
+    """
+    tables = aircraft.aero_tables
+    assert tables is not None and tables.elevator_rad is not None
+    knots = np.asarray(tables.elevator_rad, dtype=float)
+    alpha_array = np.asarray(alpha, dtype=float)
+    columns = [
+        np.broadcast_to(
+            aero_coefficients(alpha_array, 0.0, airspeed, float(e), aircraft).pitching_moment,
+            np.broadcast_shapes(alpha_array.shape, np.shape(moment)),
+        )
+        for e in knots
+    ]
+    target = np.asarray(moment, dtype=float)
+    best = np.full(columns[0].shape, np.nan)
+    last = knots.size - 2
+    for i in range(last + 1):
+        c0, c1 = columns[i], columns[i + 1]
+        with np.errstate(all="ignore"):
+            t = (target - c0) / (c1 - c0)
+        inside = np.isfinite(t)
+        if i > 0:  # the first segment extends below the lowest knot
+            inside &= t >= 0.0
+        if i < last:  # the last extends above the highest
+            inside &= t <= 1.0
+        candidate = knots[i] + t * (knots[i + 1] - knots[i])
+        nearer = inside & ~(np.abs(best) <= np.abs(candidate))  # NaN best: any root is nearer
+        best = np.where(nearer, candidate, best)
+    if np.any(np.isnan(best)):
+        cm_at_zero = aero_coefficients(alpha_array, 0.0, airspeed, 0.0, aircraft).pitching_moment
+        guess = (target - cm_at_zero) / aircraft.aero.cm_delta_e_per_rad
+        best = np.where(np.isnan(best), guess, best)
+    return np.asarray(best)
 
 
 # --- the words of every trim failure, shared by trim and trim_batch ----------------------------
@@ -268,6 +311,45 @@ def _range_error(airspeed: float, needed: float, limit: float, *, too_slow: bool
         reason="alpha_below_range",
         value=float(needed),
         limit=limit,
+    )
+
+
+def _stall_error(airspeed: float, needed_lift: float, max_lift: tuple[float, float]) -> TrimError:
+    """The trim needs more lift than the table's C_L,max (``max_lift``: C_L,max, its alpha)."""
+    cl_max, alpha_stall = max_lift
+    needed_text = f"C_L = {needed_lift:.4g}" if np.isfinite(needed_lift) else "more lift"
+    return TrimError(
+        f"no trim at {airspeed:g} m/s: it needs {needed_text} at the stall, above the lift "
+        f"table's maximum C_L,max = {cl_max:.4g} at alpha = {np.degrees(alpha_stall):.2f} deg "
+        "(too slow)",
+        reason="lift_above_max",
+        value=float(needed_lift),
+        limit=cl_max,
+    )
+
+
+def _front_side(
+    aircraft: Aircraft, bracket: tuple[Any, Any]
+) -> tuple[tuple[Any, Any], tuple[float, float] | None]:
+    """The alpha bracket cut at the lift table's C_L,max: trim on the front of the lift curve.
+
+    Returns the bracket and, where the cut binds, (C_L,max, its alpha [rad]) of
+    :func:`gffsim.aero.max_lift` (None otherwise).
+    """
+    stall = max_lift(aircraft)
+    if stall is None or not np.any(np.less(stall[1], bracket[1])):
+        return bracket, None
+    return (bracket[0], np.minimum(bracket[1], stall[1])), stall
+
+
+def _lift_needed(
+    alpha: _Values, aircraft: Aircraft, airspeed: _Values, gamma: _Values, qs: _Values
+) -> NDArray[np.float64]:
+    """The C_L that g(alpha) = 0 needs at ``alpha`` with the drag there [-] (module docstring)."""
+    weight = aircraft.mass_kg * GRAVITY_MPS2
+    c = aero_coefficients(alpha, 0.0, airspeed, 0.0, aircraft)
+    return np.asarray(
+        (weight * np.cos(gamma) - (qs * c.drag + weight * np.sin(gamma)) * np.tan(alpha)) / qs
     )
 
 
@@ -350,8 +432,12 @@ def _first_guess(
     gamma: float,
     density: float,
     alpha_bracket_rad: tuple[float, float],
+    stall: tuple[float, float] | None = None,
 ) -> tuple[float, float, float]:
-    """Alpha [rad], elevator [rad], thrust [N] from the bracketed reduction (module docstring)."""
+    """Alpha [rad], elevator [rad], thrust [N] from the bracketed reduction (module docstring).
+
+    ``stall`` is (C_L,max, its alpha) when the bracket ends there (:func:`_front_side`).
+    """
     from scipy.optimize import brentq  # on first use: importing scipy.optimize takes 0.5 s
 
     qs = 0.5 * density * airspeed**2 * aircraft.wing_area_m2  # eq 15 times S
@@ -370,6 +456,9 @@ def _first_guess(
     if g_lo * g_hi > 0:
         # No trim inside the validity range: locate the one outside it, if any, to report it.
         too_slow = g_hi < 0  # even the highest valid alpha gives too little lift
+        if too_slow and stall is not None:  # past C_L,max the lift falls: no trim beyond it
+            needed_lift = float(_lift_needed(hi, aircraft, airspeed, gamma, qs))
+            raise _stall_error(airspeed, needed_lift, stall)
         search = (hi, _ALPHA_SEARCH_RAD[1]) if too_slow else (_ALPHA_SEARCH_RAD[0], lo)
         needed = np.nan
         if search[0] < search[1] and lift_balance(search[0]) * lift_balance(search[1]) < 0:
@@ -433,10 +522,11 @@ def trim(
     if mach >= MAX_MACH:
         raise _mach_error(airspeed, mach)
 
-    bracket = (
-        (aircraft.alpha_min_rad, aircraft.alpha_max_rad) if enforce_limits else _ALPHA_SEARCH_RAD
+    bracket, stall = _front_side(
+        aircraft,
+        (aircraft.alpha_min_rad, aircraft.alpha_max_rad) if enforce_limits else _ALPHA_SEARCH_RAD,
     )
-    alpha0, elevator0, thrust0 = _first_guess(aircraft, airspeed, gamma, density, bracket)
+    alpha0, elevator0, thrust0 = _first_guess(aircraft, airspeed, gamma, density, bracket, stall)
 
     def residual(z: NDArray[np.float64]) -> NDArray[np.float64]:
         x = _state(z[0], gamma, airspeed, altitude)
@@ -861,6 +951,8 @@ def _solve_batch(
         hi = np.broadcast_to(batch.alpha_max_rad, (n,)).astype(float)
     else:
         lo, hi = np.full(n, _ALPHA_SEARCH_RAD[0]), np.full(n, _ALPHA_SEARCH_RAD[1])
+    (lo, hi), stall = _front_side(batch, (lo, hi))  # the batch shares its tables
+    stalled = np.zeros(n, dtype=bool) if stall is None else hi == stall[1]
 
     def balance(index: NDArray[np.intp]) -> Callable[[NDArray[np.float64]], NDArray[np.float64]]:
         """g(alpha) of the rows ``index`` (module docstring)."""
@@ -878,6 +970,25 @@ def _solve_batch(
         message[i] = _not_finite_message(name, float(airspeed[i]), float(weight[i]), float(qs[i]))
     pending = reason == ""
     outside = np.flatnonzero(pending & (g_lo * g_hi > 0))
+    stall_rows = outside[(g_hi[outside] < 0) & stalled[outside]]
+    if stall_rows.size:  # past C_L,max the lift falls: no trim beyond it
+        assert stall is not None
+        needed_lift = _lift_needed(
+            hi[stall_rows],
+            _take(batch, stall_rows),
+            airspeed[stall_rows],
+            gamma[stall_rows],
+            qs[stall_rows],
+        )
+        for k, i in enumerate(stall_rows.tolist()):
+            error = _stall_error(float(airspeed[i]), float(np.ravel(needed_lift)[k]), stall)
+            reason[i], value[i], limit[i], message[i] = (
+                error.reason,
+                error.value,
+                error.limit,
+                str(error),
+            )
+        outside = np.setdiff1d(outside, stall_rows)
     if outside.size:  # locate the trim outside the range, if any, to report it
         too_slow = g_hi[outside] < 0  # even the highest valid alpha gives too little lift
         s_lo = np.where(too_slow, hi[outside], _ALPHA_SEARCH_RAD[0])

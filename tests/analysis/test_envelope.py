@@ -150,6 +150,7 @@ REASON_TAGS = (
     "elevator_below_min",
     "mach_above_model",
     "not_converged",
+    "lift_above_max",
 )
 
 

@@ -5,6 +5,12 @@ elevator range) form an interval. Its ends are found by bisection on feasibility
 relative, starting from a coarse logarithmic scan, and each end records the limit that binds
 there. A sweep between the ends records alpha, elevator, thrust and the short-period and
 phugoid frequency and damping at each speed.
+
+With a lift table that stalls (:func:`gffsim.aero.max_lift`), trim stays on the front side of
+the lift curve, so the low-speed end is set by C_L,max at its alpha (reason
+``"lift_above_max"``) unless another limit binds first. Each altitude then also carries the
+1-g stall speed V_s = sqrt(2 W / (rho S C_L,max)) of the lift alone; the trimmed low end lies a
+little below it, since the thrust's component normal to the path carries part of the weight.
 """
 
 from __future__ import annotations
@@ -18,10 +24,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from gffsim.aero import max_lift
 from gffsim.aircraft.model import Aircraft
 from gffsim.analysis.linearize import linearize
 from gffsim.analysis.modes import modal_analysis, mode_from_roots
-from gffsim.atmosphere import isa
+from gffsim.atmosphere import GRAVITY_MPS2, isa
 from gffsim.errors import GffsimError, InputError, NoSolutionError, TrimError
 from gffsim.markdown import markdown_table
 from gffsim.trim import TrimResult, trim
@@ -65,6 +72,7 @@ LIMIT_WORDS: dict[str, str] = {
     "elevator_above_max": "elevator at max",
     "elevator_below_min": "elevator at min",
     "mach_above_model": "Mach 1",
+    "lift_above_max": "lift at max (stall)",
     "not_converged": "trim did not converge",
 }
 SPEED_DIGITS = 12  # significant digits of a boundary speed: the ends are 1e-9 relative apart
@@ -126,6 +134,9 @@ class AltitudeEnvelope:
         The ends of the range and why trim fails beyond them (None when nothing trims).
     failure
         Why nothing trims at this altitude, or "" when something does.
+    stall_speed_mps
+        The 1-g stall speed V_s = sqrt(2 W / (rho S C_L,max)) [m/s] where the lift table has a
+        maximum (:attr:`TrimEnvelope.max_lift`); None otherwise.
     """
 
     altitude_m: float
@@ -139,15 +150,22 @@ class AltitudeEnvelope:
     low_end: EnvelopeEnd | None
     high_end: EnvelopeEnd | None
     failure: str = ""
+    stall_speed_mps: float | None = None
 
     def summary(self) -> str:
-        """One line: the trimmable speed range and what binds at each end, or why none trims."""
+        """One line: the trimmable speed range and what binds at each end, or why none trims;
+        with a stalling lift table, the 1-g stall speed too."""
+        stall = (
+            ""
+            if self.stall_speed_mps is None
+            else f"; 1-g stall speed V_s = {self.stall_speed_mps:.4g} m/s"
+        )
         if not self.trims or self.low_end is None or self.high_end is None:
-            return f"{self.altitude_m:g} m: no trim ({self.failure})"
+            return f"{self.altitude_m:g} m: no trim ({self.failure}){stall}"
         return (
             f"{self.altitude_m:g} m: {self.low_end.airspeed_mps:.4g} to "
             f"{self.high_end.airspeed_mps:.4g} m/s ({limit_words(self.low_end.reason)} below, "
-            f"{limit_words(self.high_end.reason)} above), {len(self.trims)} trims"
+            f"{limit_words(self.high_end.reason)} above), {len(self.trims)} trims{stall}"
         )
 
     def __repr__(self) -> str:
@@ -183,12 +201,30 @@ class TrimEnvelope:
     gamma_rad: float
     altitudes: tuple[AltitudeEnvelope, ...]
 
+    @property
+    def max_lift(self) -> tuple[float, float] | None:
+        """(C_L,max [-], its alpha [rad]) of the aircraft's lift table where it stalls, the
+        low-speed end of the front side of the lift curve; None for linear lift."""
+        return max_lift(self.aircraft)
+
+    def stall_text(self) -> str:
+        """C_L,max and its alpha in words, or "" without a stall in the lift table."""
+        stall = self.max_lift
+        if stall is None:
+            return ""
+        return (
+            f"lift table: C_L,max = {stall[0]:.4g} at alpha = {math.degrees(stall[1]):.2f} deg "
+            "(trims on the front side of the lift curve)"
+        )
+
     def __repr__(self) -> str:
         """One line per altitude (:meth:`AltitudeEnvelope.summary`), not the trims."""
         head = (
             f"TrimEnvelope of {self.aircraft.name}, flight-path angle "
             f"{math.degrees(self.gamma_rad):g} deg:"
         )
+        if self.max_lift is not None:
+            head += f"\n  {self.stall_text()}"
         return "\n".join([head, *(f"  {env.summary()}" for env in self.altitudes)])
 
     def _repr_markdown_(self) -> str:
@@ -218,7 +254,9 @@ class TrimEnvelope:
                     _span(env.phugoid_zeta),
                 )
             )
-        return markdown_table(headers, rows, title=f"Trim envelope of {self.aircraft.name}")
+        stall = self.stall_text()
+        title = f"Trim envelope of {self.aircraft.name}" + (f" ({stall})" if stall else "")
+        return markdown_table(headers, rows, title=title)
 
     def rows(self) -> list[dict[str, object]]:
         """One row per trim, plus one failed row just beyond each end saying why."""
@@ -237,6 +275,11 @@ class TrimEnvelope:
                 note = ""
                 if i == 0:
                     note = f"low end (lowest trimmable speed): {limit_words(env.low_end.reason)}"
+                    if env.stall_speed_mps is not None:
+                        note += (
+                            f"; {self.stall_text()}; 1-g stall speed V_s = "
+                            f"{env.stall_speed_mps:.{SPEED_DIGITS}g} m/s"
+                        )
                 elif i == len(env.trims) - 1:
                     note = f"high end (highest trimmable speed): {limit_words(env.high_end.reason)}"
                 rows.append(
@@ -417,6 +460,7 @@ def _one_altitude(
     attempts = [_attempt(aircraft, float(v), altitude, gamma) for v in SCAN_SPEEDS_MPS]
     feasible = [isinstance(a, TrimResult) for a in attempts]
     empty = np.zeros((0, 2), dtype=complex)
+    stall_speed = _stall_speed(aircraft, altitude)
     if not any(feasible):
         reasons = {a.reason for a in attempts if isinstance(a, TrimError)}
         none = np.zeros(0)
@@ -434,6 +478,7 @@ def _one_altitude(
             failure=f"no trim at any speed from {SCAN_SPEEDS_MPS[0]:g} to "
             f"{SCAN_SPEEDS_MPS[-1]:g} m/s (limits met: "
             f"{', '.join(sorted(limit_words(r) for r in reasons))})",
+            stall_speed_mps=stall_speed,
         )
     first = feasible.index(True)
     last = len(feasible) - 1 - feasible[::-1].index(True)
@@ -462,7 +507,19 @@ def _one_altitude(
         phugoid_zeta=np.array([a.phugoid.zeta for a in analyses]),
         low_end=low,
         high_end=high,
+        stall_speed_mps=stall_speed,
     )
+
+
+def _stall_speed(aircraft: Aircraft, altitude_m: float) -> float | None:
+    """V_s = sqrt(2 W / (rho S C_L,max)) [m/s], the 1-g stall speed of the lift alone (L = W at
+    C_L,max, eq 15); None without a stall in the lift table."""
+    stall = max_lift(aircraft)
+    if stall is None or not stall[0] > 0:
+        return None
+    density = float(isa(altitude_m).density_kgpm3)
+    weight = aircraft.mass_kg * GRAVITY_MPS2
+    return math.sqrt(2.0 * weight / (density * aircraft.wing_area_m2 * stall[0]))
 
 
 def trim_envelope(

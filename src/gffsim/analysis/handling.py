@@ -47,10 +47,12 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Literal
 
+from gffsim.aero import coefficient_slopes
 from gffsim.analysis.modes import ModalAnalysis
 from gffsim.atmosphere import GRAVITY_MPS2, isa
 from gffsim.errors import InputError
 from gffsim.markdown import markdown_table
+from gffsim.trim import TrimResult
 
 __all__ = [
     "CAP_LIMITS",
@@ -580,7 +582,7 @@ def handling_qualities(
     rho = float(isa(trim.altitude_m).density_kgpm3)
     qs = 0.5 * rho * trim.airspeed_mps**2 * aircraft.wing_area_m2
     weight = aircraft.mass_kg * GRAVITY_MPS2
-    n_alpha = qs * aircraft.aero.cl_alpha_per_rad / weight  # MIL-F-8785C n/alpha [g/rad]
+    n_alpha = qs * _lift_slope(trim) / weight  # MIL-F-8785C n/alpha [g/rad]
     alpha_row = analysis.model.index("alpha_rad")
     inverse_t_theta2 = -analysis.model.A[alpha_row, alpha_row]  # 1/T_theta2 [1/s]
     n_alpha_theta2 = trim.airspeed_mps / GRAVITY_MPS2 * inverse_t_theta2  # MIL-HDBK-1797 form
@@ -607,3 +609,11 @@ def handling_qualities(
         aircraft_class=aircraft_class,
         similarity=SIMILARITY if scale is not None else "",
     )
+
+
+def _lift_slope(trim: TrimResult) -> float:
+    """dC_L/dalpha at the trim [1/rad]: C_L_alpha (eq 18), or the lift table's local slope."""
+    aircraft = trim.aircraft
+    if aircraft.aero_tables is None or aircraft.aero_tables.lift is None:
+        return float(aircraft.aero.cl_alpha_per_rad)
+    return float(coefficient_slopes(trim.alpha_rad, trim.elevator_rad, aircraft).lift_per_rad)
