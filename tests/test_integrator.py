@@ -107,7 +107,7 @@ from gffsim.batch import simulate_batch
 from gffsim.trim import trim
 aircraft = load_aircraft()
 simulate_batch(aircraft, trim(aircraft, 40.0, 100.0), 1.0)
-loop = _numba.compiled().batch_loop
+loop = _numba.compiled(linear=True).batch_loop  # gff14 flies its derivatives
 print(json.dumps({"hits": sum(loop.stats.cache_hits.values()),
                   "misses": sum(loop.stats.cache_misses.values())}))
 """

@@ -19,7 +19,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["available", "compiled"]
+__all__ = ["available", "compiled", "for_parameters"]
 
 # (module, function, parallel) in dependency order: callees first
 _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
@@ -69,8 +69,13 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "batch_loop", True),
 )
 
-# functions whose NumPy form is not numba's: the compiled copy is made from this twin instead
-_COMPILED_FROM = {"coefficients": "_coefficients_one"}
+# functions whose NumPy form is not numba's: the compiled copy is made from this twin instead;
+# the linear variant (no tables) leaves the table lookup out altogether, since merely having it
+# in the step costs a quarter of the step's time
+_COMPILED_FROM = {
+    "general": {"coefficients": "_coefficients_one"},
+    "linear": {"coefficients": "_linear_coefficients"},
+}
 
 
 @cache
@@ -91,9 +96,35 @@ def _digest(modules: list[types.ModuleType]) -> str:
     return sha.hexdigest()[:12]
 
 
+def for_parameters(params: Any) -> types.SimpleNamespace:
+    """The compiled functions for these kernel parameters: :func:`compiled` with ``linear`` set
+    when they carry no tables (the quicker variant).
+
+    Parameters
+    ----------
+    params
+        Kernel parameters, a row or rows (:func:`gffsim.dynamics.kernel.kernel_parameters`).
+
+    Returns
+    -------
+    types.SimpleNamespace
+        As :func:`compiled`.
+    """
+    from gffsim.dynamics.kernel import P_TABLES
+
+    rows = params.reshape(-1, params.shape[-1])
+    return compiled(linear=not bool(rows[:, P_TABLES].any()))
+
+
 @cache
-def compiled() -> types.SimpleNamespace:
+def compiled(*, linear: bool = False) -> types.SimpleNamespace:
     """The compiled functions, by name (``compiled().batch_loop``).
+
+    Parameters
+    ----------
+    linear
+        Compile the variant that flies the linear derivatives only: quicker, and wrong for an
+        aircraft with tables (:func:`for_parameters` chooses).
 
     Returns
     -------
@@ -123,8 +154,9 @@ def compiled() -> types.SimpleNamespace:
         name: {**vars(module), "prange": numba.prange} for name, module in modules.items()
     }
     dispatchers: dict[str, Any] = {}
+    variant = "linear" if linear else "general"
     for module_name, function_name, parallel in _FUNCTIONS:
-        source = _COMPILED_FROM.get(function_name, function_name)
+        source = _COMPILED_FROM[variant].get(function_name, function_name)
         original = getattr(modules[module_name], source)
         clone = types.FunctionType(
             original.__code__,
@@ -134,7 +166,7 @@ def compiled() -> types.SimpleNamespace:
             original.__closure__,
         )
         clone.__module__ = module_name
-        clone.__qualname__ = f"{function_name}_{digest}"  # a new cache entry per source
+        clone.__qualname__ = f"{function_name}_{variant}_{digest}"  # a cache entry per source
         dispatchers[function_name] = numba.njit(cache=True, parallel=parallel)(clone)
     for namespace in namespaces.values():  # callees resolve to the compiled copies
         for function_name, dispatcher in dispatchers.items():

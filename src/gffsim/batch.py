@@ -491,7 +491,7 @@ def simulate_batch(
     final = np.empty((count, VEHICLE_STATES))
     stop_code = np.empty(count, dtype=np.int64)
     stop_time = np.empty(count)
-    loop = _numba.compiled().batch_loop if chosen == "numba" else batch_loop_numpy
+    loop = _numba.for_parameters(params).batch_loop if chosen == "numba" else batch_loop_numpy
     chunk = _CHUNK
     if windy:  # the gusts of a chunk stay within the turbulence generator's bound
         from gffsim.turbulence import MAX_TURBULENCE_SAMPLES

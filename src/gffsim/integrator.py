@@ -751,7 +751,7 @@ def fly_path(
     if compiled:
         from gffsim import _numba
 
-        flown, fired = _numba.compiled().path_loop(*arguments)
+        flown, fired = _numba.for_parameters(arguments[0]).path_loop(*arguments)
     else:
         with np.errstate(all="ignore"):
             flown, fired = path_loop(*arguments)
