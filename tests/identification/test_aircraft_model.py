@@ -288,3 +288,45 @@ def test_bad_names_and_channels_are_one_line_errors(clean, base):
         AircraftModel(
             base.replace(engine=None), clean, ["Cm0"], inputs=["elevator_rad", "throttle"]
         )
+
+
+def _wind_tunnel_lift(base: gffsim.Aircraft) -> gffsim.aircraft.AeroTables:
+    """A curved, monotone C_L(alpha) table over -10 to 30 deg: the lift bends over above 0 deg
+    (at the flights' 4 to 5 deg, C_L is 0.012 below the model file's line), with no stall in the
+    table."""
+    alpha = np.radians(np.arange(-10.0, 30.01, 2.5))
+    bend = np.clip(alpha, 0.0, None)
+    lift = base.aero.cl0 + base.aero.cl_alpha_per_rad * alpha - 2.0 * bend**2
+    return gffsim.aircraft.AeroTables(tuple(alpha), lift=tuple(lift))
+
+
+def test_with_a_lift_table_held_fixed_the_fit_recovers_cm_q_and_cm_delta_e(base, elevator):
+    """The paper's step with a wind-tunnel C_L table: the table fixed, output-error recovers the
+    truth's C_m_q and C_m_delta_e (30 % and 15 % off the model file's) from its clean flight
+    (C_m0 estimated too: it balances the start, whose trim elevator is the truth's)."""
+    tabulated = base.replace(aero_tables=_wind_tunnel_lift(base))
+    truth = tabulated.replace(
+        cm_q_per_rad=1.3 * base.aero.cm_q_per_rad,
+        cm_delta_e_per_rad=1.15 * base.aero.cm_delta_e_per_rad,
+    )
+    flight = synthetic_flight(truth, elevator, RATE_HZ, noise={})
+    fit = identify_aircraft(tabulated, flight, ["Cm0", "Cm_q_per_rad", "Cm_delta_e_per_rad"])
+    estimates = fit.result.parameters
+    assert fit.result.converged
+    assert estimates["Cm_q_per_rad"].value == pytest.approx(truth.aero.cm_q_per_rad, rel=1e-4)
+    assert estimates["Cm_delta_e_per_rad"].value == pytest.approx(
+        truth.aero.cm_delta_e_per_rad, rel=1e-4
+    )
+    assert estimates["Cm0"].value == pytest.approx(truth.aero.cm0, abs=1e-6)
+    assert fit.aircraft.aero_tables == tabulated.aero_tables
+    with pytest.raises(InputError, match=r"\[aerodynamics.tables\] CL, which replaces it"):
+        identify_aircraft(tabulated, flight, ["CL_alpha_per_rad", "Cm_q_per_rad"])
+
+
+def test_the_start_with_a_lift_table_balances_the_first_sample(base, elevator):
+    """With a C_L table, C_m0 starts where the first sample's moment balances (the truth's),
+    from the linear C_m terms the table leaves (eq 19)."""
+    truth = base.replace(aero_tables=_wind_tunnel_lift(base), cm0=0.03)
+    flight = synthetic_flight(truth, elevator, RATE_HZ, noise={})
+    model = AircraftModel(truth.replace(cm0=0.0), flight, ["Cm0", "Cm_q_per_rad"])
+    assert model.theta0[0] == pytest.approx(0.03, abs=1e-6)

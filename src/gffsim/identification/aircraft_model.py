@@ -475,6 +475,9 @@ class AircraftModel:
         weight = a.mass_kg * 9.80665
         values = list(aero)
         d = a.aero
+        # C_L0 and C_m0 are only estimated where no table replaces them (ParameterSet refuses
+        # them otherwise), so the lift is C_L0 + C_L_alpha alpha (eq 18) and the moment the
+        # linear eq 19 here, whatever else the aircraft tabulates (a C_D table, say)
         if "CL0" in names:
             lift = weight * math.cos(theta - alpha) - thrust * math.sin(alpha)
             values[names.index("CL0")] = lift / q_bar_s - d.cl_alpha_per_rad * alpha

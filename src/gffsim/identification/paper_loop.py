@@ -7,7 +7,8 @@ is known: the GFF with derivatives that differ from Table 2 (the "truth") flies 
 an optimised multisine on the elevator, is measured with Pixhawk-class sensor noise, and
 output-error maximum likelihood (:func:`gffsim.identification.identify_aircraft`) estimates
 CD0, CL0, Cm0, Cm_alpha, Cm_q and Cm_delta_e with CL_alpha held at the wind-tunnel value of
-the model file. The flight is flown twice, in still air and in light Dryden turbulence, since
+the model file (with ``[aerodynamics.tables]``, those of them the tables leave, the tables held
+as the wind tunnel gave them). The flight is flown twice, in still air and in light Dryden turbulence, since
 output error assumes that the only noise is the sensors' (Klein & Morelli ch. 6): the second
 flight shows what unmeasured gusts do to the estimates.
 """
@@ -22,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from gffsim.aircraft.model import Aircraft
+from gffsim.errors import InputError
 
 if TYPE_CHECKING:
     from gffsim.identification.aircraft_model import AircraftIdentification
@@ -139,7 +141,7 @@ def paper_section(out_dir: Path, aircraft: Aircraft) -> tuple[str, dict[str, Pat
     from gffsim.plotting_identification import plot_output_error_fit
 
     f = LOOP_FLIGHT
-    names = list(LOOP_ESTIMATE)
+    names = _estimable(aircraft)
     ps = ParameterSet(names)
     prior = ps.vector(aircraft)
     truth_theta = prior * np.array([LOOP_FACTORS[n] for n in names])
@@ -178,6 +180,42 @@ def paper_section(out_dir: Path, aircraft: Aircraft) -> tuple[str, dict[str, Pat
     return text, {"fig_identification": figure_path}
 
 
+_COUNT_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}
+
+
+def _estimable(aircraft: Aircraft) -> list[str]:
+    """:data:`LOOP_ESTIMATE` without the coefficients the aircraft's tables replace (held with
+    the tables, as wind-tunnel values)."""
+    from gffsim.parameters import ParameterSet
+
+    names = []
+    for name in LOOP_ESTIMATE:
+        try:
+            ParameterSet([name]).check_tables(aircraft)
+        except InputError:
+            continue
+        names.append(name)
+    return names
+
+
+def _held_text(aircraft: Aircraft) -> str:
+    """What the loop holds at the wind tunnel's values, in words."""
+    tables = aircraft.aero_tables
+    if tables is None or tables.lift is None:
+        return (
+            "C_L_alpha held at the wind-tunnel value of the model file "
+            f"({aircraft.aero.cl_alpha_per_rad:.4f} /rad)"
+        )
+    given = {
+        "lift": "C_L",
+        "drag": "C_D",
+        "pitching_moment": "C_m",
+        "pitching_moment_elevator": "C_m",
+    }
+    listed = ", ".join(dict.fromkeys(given[axis] for axis in tables.axes))
+    return f"the model file's tables ({listed} against alpha) held as the wind tunnel gave them"
+
+
 def _markdown(cases: list[LoopCase], aircraft: Aircraft, peak_factor: float, noise: object) -> str:
     f = LOOP_FLIGHT
     band = f.multisine_band_hz
@@ -195,9 +233,8 @@ def _markdown(cases: list[LoopCase], aircraft: Aircraft, peak_factor: float, noi
         f"{f.multisine_start_s:g} s, {f.duration_s:g} s in all at "
         f"{f.rate_hz:g} Hz. The sensors add white noise (airspeed 0.2 m/s, alpha 0.2 deg, "
         "theta 0.1 deg, pitch rate 0.3 deg/s). Output-error maximum likelihood estimates the "
-        "six coefficients below and the initial state, with C_L_alpha held at the wind-tunnel "
-        f"value of the model file ({aircraft.aero.cl_alpha_per_rad:.4f} /rad), the others at "
-        "theirs.",
+        f"{_COUNT_WORDS.get(len(cases[0].truth), str(len(cases[0].truth)))} coefficients "
+        f"below and the initial state, with {_held_text(aircraft)}, the others at theirs.",
         "",
         "The standard errors are corrected for colored residuals (SIDPAC m_colores); the "
         "Cramer-Rao bounds assume white residuals. Each error below is measured in the larger "
