@@ -18,7 +18,13 @@ import numpy as np
 
 from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
 from gffsim.errors import InputError, shown
-from gffsim.windtunnel.aerotables import DEFAULT_ALPHA_BIN_RAD
+from gffsim.windtunnel.aerotables import (
+    DEFAULT_ALPHA_BIN_RAD,
+    MAX_TABLE_POINTS,
+    MIN_TABLE_POINTS,
+    TunnelAeroModel,
+    tunnel_aero_model,
+)
 from gffsim.windtunnel.blockage import solid_blockage_of
 from gffsim.windtunnel.files import (
     BUILTIN_MODELS,
@@ -123,10 +129,10 @@ def _aircraft_label(aircraft_name: str) -> str:
     return f"model file {shown(Path(aircraft_name).name)}"
 
 
-def _checked_tunnel_model(result: TunnelResult, aspect_ratio: float, bin_width_rad: float) -> Any:
+def _checked_tunnel_model(
+    result: TunnelResult, aspect_ratio: float, bin_width_rad: float
+) -> TunnelAeroModel:
     """The tables and fits for the model file, refused in one line if they cannot be written."""
-    from gffsim.windtunnel.aerotables import MAX_TABLE_POINTS, MIN_TABLE_POINTS, tunnel_aero_model
-
     source = shown(result.reduced.source)
     model = tunnel_aero_model(result.reduced, result.analysis, aspect_ratio, bin_width_rad)
     count, width_deg = model.alpha_rad.size, math.degrees(bin_width_rad)
@@ -232,8 +238,8 @@ def _updated_aircraft(
     table_where = (
         f"wind tunnel: {data_label}, {test}, corrected points of runs {runs} (offset runs left "
         f"out: {offset}), {model.alpha_rad.size} alphas from {lo_deg:.3f} to {hi_deg:.3f} deg: "
-        f"the points whose corrected alphas lie within {bin_deg:g} deg of each other are "
-        "averaged (arithmetic mean of alpha and coefficient)"
+        f"binned by corrected alpha (a bin takes the points up to {bin_deg:g} deg above its "
+        "lowest) and averaged (arithmetic mean of alpha and coefficient)"
     )
     # the base's tables are replaced, and so are their sources
     sources = {k: v for k, v in aircraft.sources.items() if not k.startswith("aerodynamics.tables")}
