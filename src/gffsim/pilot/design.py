@@ -122,7 +122,7 @@ class Pilot:
     damping: float = DEFAULT_DAMPING
     rate_hz: float = DEFAULT_RATE_HZ
     delay_s: float = DEFAULT_DELAY_S
-    hands_off_s: float = 5.0
+    hands_off_s: float = 3.0
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -204,6 +204,10 @@ class PilotDesign:
     targets
         The poles placed (hold), continuous-time equivalents [1/s]; empty for the crossover
         pilot.
+    altitude_error_limit_m, airspeed_error_limit_mps
+        Larger altitude [m] and airspeed [m/s] errors act as these (the loop's climb and
+        acceleration demands are bounded, as TECS bounds them), and do not wind up the
+        integrators. Small disturbances never reach them: the design is linear there.
     """
 
     pilot: Pilot
@@ -215,6 +219,9 @@ class PilotDesign:
     state_names: tuple[str, ...]
     closed_loop: NDArray[np.float64]
     targets: tuple[complex, ...]
+
+    altitude_error_limit_m: float = 15.0
+    airspeed_error_limit_mps: float = 5.0
 
     @property
     def period_s(self) -> float:

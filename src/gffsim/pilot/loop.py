@@ -80,12 +80,15 @@ def pilot_loop(
     gains, outer
         The design's gains, shape ``(2, m)`` each.
     references
-        The design's references (:attr:`~gffsim.pilot.PilotDesign.references`), shape ``(8,)``.
+        The design's references (:attr:`~gffsim.pilot.PilotDesign.references`), then the
+        altitude [m] and airspeed [m/s] error limits and the sample period [s], shape
+        ``(11,)``.
     delay
         The delay line's length in samples.
     work
-        Scratch, shape ``(m,)``: the loop state x, whose entries from 5 + servo + engine on
-        (the integrators and the delay line) carry the pilot's memory.
+        The loop state x, shape ``(m,)``: its entries from 5 + servo + engine on (the
+        integrators and the delay line) are the pilot's memory, given at the start (zero
+        from a trim) and left as they are at the end.
     states, stages
         Filled in as by :func:`gffsim.integrator.path_loop`.
     pilot_out
@@ -101,12 +104,10 @@ def pilot_loop(
     m = work.shape[0]
     servo, engine = vehicle[0], vehicle[1]
     plant = 5 + servo + engine
-    period = grid[sample_step[1]] - grid[sample_step[0]] if sample_step.shape[0] > 1 else 0.0
+    period = references[10]
     z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], z0[6], z0[7], z0[8])
     for j in range(_STATES):
         states[0, j] = z0[j]
-    for j in range(m):
-        work[j] = 0.0
     gust_u = (0.0, 0.0, 0.0)
     gust_w = (0.0, 0.0, 0.0)
     density = local_density(z[4])
@@ -125,11 +126,15 @@ def pilot_loop(
         if sample < samples and sample_step[sample] == k:
             if frozen[sample] == 0:
                 # the loop state: deviations from the trim, then the pilot's memory
-                work[0] = z[0] - references[1]
+                # airspeed and altitude errors beyond their limits count as at the limits
+                # (TECS's climb-rate and speed-rate limits), and do not wind the integrators
+                speed_error = z[0] - references[1]
+                height_error = z[4] - references[2]
+                work[0] = min(max(speed_error, -references[9]), references[9])
                 work[1] = z[1] - references[5]
                 work[2] = z[2] - references[0]
                 work[3] = z[3]
-                work[4] = z[4] - references[2]
+                work[4] = min(max(height_error, -references[8]), references[8])
                 column = 5
                 if servo:
                     work[column] = z[6] - references[6]
@@ -157,8 +162,10 @@ def pilot_loop(
                         work[plant + 2] = output
                     else:
                         u_e = output
-                work[plant] += period * work[4]  # I_h, after the commands used it
-                work[plant + 1] += period * work[0]  # I_V
+                if work[4] == height_error:  # I_h, after the commands used it
+                    work[plant] += period * work[4]
+                if work[0] == speed_error:  # I_V
+                    work[plant + 1] += period * work[0]
                 pilot_e = min(max(u_e, low_e), high_e)
                 pilot_p = min(max(u_p, low_p), high_p)
             else:  # hands-off: the commands held, the memory too; the line holds the hand
@@ -288,7 +295,15 @@ def fly_piloted(
         design.pilot.kind == "crossover",
         np.ascontiguousarray(design.gains, dtype=float),
         np.ascontiguousarray(design.outer, dtype=float),
-        np.array(design.references, dtype=float),
+        np.array(
+            (
+                *design.references,
+                design.altitude_error_limit_m,
+                design.airspeed_error_limit_mps,
+                design.period_s,
+            ),
+            dtype=float,
+        ),
         int(design.pilot.delay_samples),
         np.zeros(design.gains.shape[1]),
         states,
