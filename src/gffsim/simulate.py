@@ -525,7 +525,7 @@ def simulate(
     atol: ArrayLike | None = None,
     min_airspeed_mps: float = 5.0,
     ground_altitude_m: float = 0.0,
-    pilot: Pilot | PilotDesign | None = None,
+    pilot: Any = None,  # Pilot | PilotDesign | None (loose: callers pass inputs by **kwargs)
 ) -> SimulationResult:
     """Simulate the aircraft from a trim (or a given state) with elevator and thrust inputs.
 
@@ -1108,11 +1108,13 @@ def _pilot_design(
 ) -> PilotDesign:
     """The pilot designed at the trim with the run's servo and engine (or the one given,
     checked against them)."""
-    from gffsim.pilot.design import Pilot, design_pilot
+    from gffsim.pilot.design import Pilot, PilotDesign, design_pilot
 
     servo, engine = parts.actuator is not None, parts.engine is not None
     if isinstance(pilot, Pilot):
         return design_pilot(aircraft, trim, pilot, engine=engine, servo=servo)
+    if not isinstance(pilot, PilotDesign):
+        raise InputError(f"pilot must be a Pilot or a PilotDesign, not {type(pilot).__name__}")
     if (pilot.servo, pilot.engine) != (servo, engine):
         raise InputError(
             f"the pilot was designed with servo {pilot.servo} and engine {pilot.engine}; this "
