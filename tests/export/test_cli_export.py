@@ -164,6 +164,6 @@ def test_the_readme_recipe_flies(tmp_path: Path, monkeypatch: Any) -> None:
     assert main(["export", "jsbsim", "--to", "sim"]) == 0
     namespace: dict[str, Any] = {}
     exec(compile(block, "README.md", "exec"), namespace)
-    # 1 deg of elevator, trailing edge down, for 2 s: the nose goes down (alpha falls)
+    # 1 deg of elevator, trailing edge down, for 1 s: the nose goes down (alpha falls)
     trimmed = gffsim.trim(gffsim.load_aircraft("gff14"), 40.0, 100.0)
-    assert namespace["alpha_rad"] < trimmed.alpha_rad - 0.005
+    assert namespace["alpha_rad"] < trimmed.alpha_rad - 0.05  # measured 0.0011 rad
