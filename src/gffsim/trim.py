@@ -7,7 +7,11 @@ COB-2021-1010 eqs 9, 10 and 12 (Vdot = alphadot = qdot = 0). The solution is fou
    lift balance (eq 10) leaves
    ``g(alpha) = (qS C_D + m g sin(gamma)) tan(alpha) + qS C_L - m g cos(gamma) = 0``,
    which :func:`scipy.optimize.brentq` solves inside the model's alpha range. Thrust then follows
-   from eq 9 and the elevator from eq 12.
+   from eq 9 and the elevator from eq 12, whose static C_m is the aircraft's: C_m0 + C_m_alpha
+   alpha or its C_m(alpha) table (then a closed form), or its C_m(alpha, delta_e) table (then
+   exact in the elevator segment that brackets the moment needed, the table being linear in
+   delta_e between its columns). With a lift table that stalls (:func:`gffsim.aero.max_lift`)
+   alpha is searched only up to C_L,max: the trim is on the front side of the lift curve.
 2. A Newton polish of the full three-equation residual (:func:`scipy.optimize.root`), so that the
    residuals of the equations of motion themselves are below 1e-10.
 
@@ -505,9 +509,9 @@ def trim(
         For a non-positive or non-finite airspeed, an altitude outside the ISA range, or a
         flight-path angle beyond +-60 deg.
     TrimError
-        When no trim exists inside the aircraft's limits (alpha range, thrust idle to maximum,
-        elevator range, Mach below 1), naming the limit and the value needed; or if the solver
-        fails.
+        When no trim exists inside the aircraft's limits (alpha range, C_L,max of a lift table
+        that stalls, thrust idle to maximum, elevator range, Mach below 1), naming the limit
+        and the value needed; or if the solver fails.
     """
     from scipy.optimize import root  # on first use: importing scipy.optimize takes 0.5 s
 

@@ -8,9 +8,9 @@ an optimised multisine on the elevator, is measured with Pixhawk-class sensor no
 output-error maximum likelihood (:func:`gffsim.identification.identify_aircraft`) estimates
 CD0, CL0, Cm0, Cm_alpha, Cm_q and Cm_delta_e with CL_alpha held at the wind-tunnel value of
 the model file (with ``[aerodynamics.tables]``, those of them the tables leave, the tables held
-as the wind tunnel gave them). The flight is flown twice, in still air and in light Dryden turbulence, since
-output error assumes that the only noise is the sensors' (Klein & Morelli ch. 6): the second
-flight shows what unmeasured gusts do to the estimates.
+as the wind tunnel gave them). The flight is flown twice, in still air and in light Dryden
+turbulence, since output error assumes that the only noise is the sensors' (Klein & Morelli
+ch. 6): the second flight shows what unmeasured gusts do to the estimates.
 """
 
 from __future__ import annotations
