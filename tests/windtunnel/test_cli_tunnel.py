@@ -679,7 +679,7 @@ def test_update_aircraft_round_trip_through_trim(capsys, tunnel_gff14):
     code, _, err = run(
         capsys, "trim", "--aircraft", target, "--airspeed", 0.95 * slowest, "--altitude", altitude
     )
-    assert code == 1 and "no trim" in err
+    assert code == 1 and f"above the lift table's maximum C_L,max = {cl_max:.3g}" in err
 
 
 def test_update_aircraft_too_few_alphas_or_an_unphysical_polar_is_one_line(capsys, tmp_path):
