@@ -565,6 +565,68 @@ def vehicle_options(turbulence_help: str) -> list[Callable[[Any], Any]]:
     ]
 
 
+def _pilot_options() -> list[Callable[[Any], Any]]:
+    """The --pilot, --pilot-bandwidth and --pilot-delay options (simulate and montecarlo)."""
+    from gffsim.pilot import ranges
+
+    low, high = ranges.BANDWIDTH_RANGE_RADPS
+    return [
+        click.option(
+            "--pilot",
+            default=None,
+            type=click.Choice(["hold", "crossover"]),
+            help="A pilot in the loop: hold (the autopilot holds the trim's attitude, airspeed "
+            "and altitude) or crossover (McRuer's crossover pilot on attitude, with a time "
+            "delay). Hands-off during the manoeuvre. See docs/pilot.md.",
+        ),
+        click.option(
+            "--pilot-bandwidth",
+            "pilot_bandwidth_radps",
+            default=None,
+            metavar="RAD_S",
+            type=FiniteFloat(low, high),
+            help=f"With --pilot: the hold's attitude bandwidth (default "
+            f"{ranges.DEFAULT_HOLD_BANDWIDTH_RADPS:g}) or the crossover frequency (default "
+            f"{ranges.DEFAULT_CROSSOVER_RADPS:g}) [rad/s], {low:g} to {high:g}.",
+        ),
+        click.option(
+            "--pilot-delay",
+            "pilot_delay_s",
+            default=None,
+            metavar="S",
+            type=FiniteFloat(*ranges.DELAY_RANGE_S),
+            help=f"With --pilot crossover: the pilot's time delay [s] (default "
+            f"{ranges.DEFAULT_DELAY_S:g}), {ranges.DELAY_RANGE_S[0]:g} to "
+            f"{ranges.DELAY_RANGE_S[1]:g}, a whole number of {1e3 / ranges.DEFAULT_RATE_HZ:g} ms "
+            "samples.",
+        ),
+    ]
+
+
+PILOT_OPTIONS = _pilot_options()
+
+
+def pilot_from_options(
+    pilot: str | None, bandwidth_radps: float | None, delay_s: float | None
+) -> Any:
+    """The :class:`gffsim.pilot.Pilot` of the --pilot options, or None without --pilot."""
+    if pilot is None:
+        if bandwidth_radps is not None or delay_s is not None:
+            given = "--pilot-bandwidth" if bandwidth_radps is not None else "--pilot-delay"
+            raise InputError(f"{given} needs --pilot")
+        return None
+    if delay_s is not None and pilot != "crossover":
+        raise InputError("--pilot-delay is the crossover pilot's: it needs --pilot crossover")
+    from gffsim.pilot import Pilot
+    from gffsim.pilot.ranges import DEFAULT_DELAY_S
+
+    delay = DEFAULT_DELAY_S if delay_s is None else delay_s
+    samples = delay * 50.0
+    if abs(samples - round(samples)) > 1e-9:
+        raise InputError(f"--pilot-delay {delay:g}: not a whole number of 20 ms samples")
+    return Pilot(kind=pilot, bandwidth_radps=bandwidth_radps, delay_s=delay)
+
+
 @cli.command("simulate", short_help="Simulate from trim with inputs; write a CSV.")
 @_flight_condition
 @click.option(
@@ -667,6 +729,7 @@ def vehicle_options(turbulence_help: str) -> list[Callable[[Any], Any]]:
     metavar="N",
     help="Random seed for turbulence and sensor noise; the same seed repeats the run.",
 )
+@_with_options(PILOT_OPTIONS)
 def simulate_command(
     aircraft: str,
     airspeed_mps: float,
@@ -696,6 +759,9 @@ def simulate_command(
     gusts: tuple[str, ...],
     sensors: bool,
     seed: int | None,
+    pilot: str | None,
+    pilot_bandwidth_radps: float | None,
+    pilot_delay_s: float | None,
 ) -> None:
     """Simulate from trim, with optional elevator and throttle inputs, and write a CSV.
 
@@ -712,6 +778,15 @@ def simulate_command(
     A run that stops before its duration (ground contact, alpha or airspeed beyond the model,
     fuel exhausted) writes its output up to the stop, names the reason and the time on stderr,
     and exits 1; with --allow-early-stop it exits 0.
+
+    --pilot hold flies the run with the autopilot in the loop: it holds the trim's pitch
+    attitude by the elevator, its airspeed by the throttle (through the engine model with
+    --engine) and, slowly, its altitude, with gains designed from the linear model at the trim
+    (servo and spool included) for --pilot-bandwidth; it is hands-off from the manoeuvre's
+    first switch to 3 s after its last, the manoeuvre adding to its held commands.
+    --pilot crossover puts McRuer's crossover pilot (a delay --pilot-delay) on pitch
+    attitude instead. The CSV gains pilot_elevator_rad and pilot_throttle (pilot_thrust_N
+    without --engine), the pilot's increments over the trim. See docs/pilot.md.
     """
     from gffsim.inputs import Sampled
     from gffsim.simulate import simulate
@@ -734,6 +809,9 @@ def simulate_command(
         raise InputError("--throttle-maneuver needs --engine (the throttle drives the engine)")
     if turbulence_ramp_s is not None and turbulence is None:
         raise InputError("--turbulence-ramp needs --turbulence")
+    pilot_spec = pilot_from_options(pilot, pilot_bandwidth_radps, pilot_delay_s)
+    if pilot_spec is not None and method == "adaptive":
+        raise InputError("--pilot flies with --method rk4 (its loop samples on the fixed steps)")
     plan = OutputPlan(inputs=[aircraft] if input_file is None else [aircraft, input_file])
     csv_out = plan.file("--out", out_path)
     png_out = plan.figure("--plot", plot_path)
@@ -800,6 +878,7 @@ def simulate_command(
             setup=setup,
             throttle_increment=throttle,
             method=method,
+            pilot=pilot_spec,
         )
     with plan.writing() as staged:
         if csv_out is not None:
@@ -817,6 +896,8 @@ def simulate_command(
     for path in plan.written:
         what = f" ({result.time_s.size} samples, {ending})" if path == csv_out else ""
         click.echo(f"wrote {path}{what}")
+    if result.pilot is not None:
+        click.echo(f"pilot: {result.pilot.summary()}")
     if not result.completed and not allow_early_stop:
         raise NoSolutionError(
             f"the run stopped early at t = {result.stop_time_s:.3f} s of {duration_s:g} s: "
