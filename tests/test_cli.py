@@ -1049,3 +1049,49 @@ def test_simulate_method_adaptive_agrees_with_the_compiled_default(tmp_path):
         outputs[method] = np.genfromtxt(out, delimiter=",", names=True)
     difference = outputs["rk4"]["alpha_rad"] - outputs["adaptive"]["alpha_rad"]
     assert np.ptp(outputs["rk4"]["alpha_rad"]) > 1e-3 and np.abs(difference).max() < 1e-6
+
+
+# --- simulate --pilot -------------------------------------------------------------------------
+
+
+def test_simulate_pilot_hold_brings_a_gust_back_and_writes_its_commands(capsys, tmp_path):
+    """The hold (docs/pilot.md) against fixed controls: a 3 m/s vertical 1-cosine gust at 5 s
+    leaves the fixed-controls aircraft off its altitude; held, it is back within 5 cm and
+    2 cm/s 30 s later, and the CSV carries the pilot's own commands."""
+    base = f"{SIMULATE} --duration 40 --rate 10 --engine --actuator --gust w:3:5:1"
+    code, out, _ = run(capsys, *f"{base} --pilot hold --out {tmp_path / 'held.csv'}".split())
+    assert code == 0 and "pilot: attitude hold 2.5 rad/s, zeta 0.7" in out
+    assert "settling time 13.7 s" in out
+    code, _, _ = run(capsys, *f"{base} --out {tmp_path / 'fixed.csv'}".split())
+    assert code == 0
+    header, held = read_csv(tmp_path / "held.csv")
+    _, fixed = read_csv(tmp_path / "fixed.csv")
+    assert header[-2:] == ["pilot_elevator_rad", "pilot_throttle"]
+    t = held[:, 0]
+    late = t >= 36.0
+    h, v = header.index("altitude_m"), header.index("airspeed_mps")
+    assert np.max(np.abs(held[late, h] - 100.0)) < 0.05
+    assert np.max(np.abs(held[late, v] - 40.0)) < 0.02
+    assert np.min(np.abs(fixed[late, h] - 100.0)) > 0.5
+    # the pilot's elevator is its increment: zero before the gust, moved by it
+    pilot = held[:, header.index("pilot_elevator_rad")]
+    assert np.all(pilot[t < 5.0] == 0.0) and np.ptp(pilot) > 1e-3
+
+
+@pytest.mark.parametrize(
+    ("options", "fragment"),
+    [
+        ("--pilot-bandwidth 3", "--pilot-bandwidth needs --pilot"),
+        ("--pilot hold --pilot-delay 0.2", "--pilot-delay is the crossover pilot's"),
+        ("--pilot crossover --pilot-delay 0.25", "--pilot-delay 0.25: not a whole number"),
+        ("--pilot hold --pilot-bandwidth 9", "'--pilot-bandwidth': 9.0 is not in the range"),
+        ("--pilot hold --pilot-bandwidth nan", "'--pilot-bandwidth'"),
+        ("--pilot hold --method adaptive", "--pilot flies with --method rk4"),
+        ("--pilot autopilot", "'--pilot'"),
+    ],
+)
+def test_bad_pilot_options(capsys, tmp_path, options, fragment):
+    command = f"{SIMULATE} {options} --out {tmp_path / 'x.csv'}"
+    code, _, err = run(capsys, *command.split())
+    assert code == 2 and fragment in one_error_line(err)
+    assert list(tmp_path.iterdir()) == []
