@@ -307,3 +307,20 @@ def test_the_flat_planet_is_only_written_when_asked(gff14: Aircraft, trim_40mps:
     flat = aircraft_xml(gff14, trim_40mps, name="gff14", planet="flat")
     assert "<planet" not in earth and "<planet" in flat
     assert '<axis name="X"' not in earth and '<axis name="LIFT"' in earth  # one axis system
+
+
+def test_the_aircraft_sits_on_its_gear(jsbsim_of: Callable[..., Any], gff14: Aircraft) -> None:
+    # as ArduPilot SITL starts it: on the runway, at rest; JSBSim's ground trim then succeeds
+    trimmed = gffsim.trim(gff14, 40.0, 100.0)
+    fdm = jsbsim_of(export_jsbsim(gff14, trimmed), throttle=False)
+    fdm["ic/h-agl-ft"] = 1.3 / FT_M
+    fdm["ic/vt-fps"] = 0.0
+    fdm["ic/theta-deg"] = 13.0
+    assert fdm.run_ic()
+    for _ in range(4000):
+        fdm.run()
+    assert [fdm[f"gear/unit[{k}]/WOW"] for k in range(3)] == [1.0, 1.0, 1.0]
+    # the centre of gravity a tenth of the span up, less the 2 % static compression
+    assert fdm["position/h-agl-ft"] * FT_M == pytest.approx(0.1 * gff14.span_m * 0.98, rel=0.01)
+    assert abs(fdm["velocities/v-down-fps"]) < 1e-3
+    fdm["simulation/do_simple_trim"] = 2  # raises if JSBSim's ground trim fails

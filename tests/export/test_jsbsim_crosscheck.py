@@ -137,3 +137,42 @@ def test_the_export_holds_trim_for_60_s(
     assert flown[-1, 0] == pytest.approx(60.0)
     assert np.abs(flown[:, 1] - trimmed.alpha_rad).max() < alpha_bound_rad
     assert np.abs(flown[:, 2] - trimmed.airspeed_mps).max() < airspeed_bound_mps
+
+
+def test_a_tabulated_aircraft_flies_the_doublet_as_gffsim(
+    jsbsim_of: Callable[..., Any], gff14: Aircraft
+) -> None:
+    # wind-tunnel-like tables through the stall: C_L (maximum 1.05 at 20 deg), C_D and a
+    # curved C_m(alpha, delta_e); gffsim flies their PCHIP, JSBSim the resampled tables
+    # (within 1e-6 of it). Measured: 4.0e-6 rad and 9.6e-4 m/s on the flat planet.
+    from gffsim.aircraft import AeroTables
+
+    alpha = np.radians([-10.0, -5.0, 0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0])
+    elevator = np.radians([-25.0, 0.0, 25.0])
+    moment = np.stack(
+        [0.0424 - 0.2 * alpha - 0.3 * e + 0.02 * np.sin(3.0 * alpha) for e in elevator], axis=1
+    )
+    tables = AeroTables(
+        alpha_rad=tuple(alpha),
+        lift=(-0.52, -0.26, -0.01, 0.24, 0.49, 0.80, 1.05, 0.90, 0.80),
+        drag=(0.05, 0.03, 0.025, 0.03, 0.05, 0.09, 0.15, 0.30, 0.45),
+        elevator_rad=tuple(elevator),
+        pitching_moment_elevator=tuple(tuple(row) for row in moment),
+    )
+    aircraft = gff14.replace(aero_tables=tables)
+    trimmed = gffsim.trim(aircraft, 40.0, 100.0)
+    doublet = gffsim.doublet(math.radians(1.0), start_s=1.0, width_s=0.5)
+    reference = gffsim.simulate(
+        aircraft,
+        trimmed,
+        20.0,
+        elevator=doublet,
+        setup=FlightTestSetup(engine=True, actuator=True),
+        rate_hz=100.0,
+    )
+    assert reference.stop_reason == "completed"
+    export = export_jsbsim(aircraft, trimmed, planet="flat")
+    flown = fly(jsbsim_of(export, match_density=True), doublet, 20.0)
+    assert np.ptp(reference.alpha_rad) > 0.05
+    assert np.abs(flown[:, 1] - reference.alpha_rad).max() < 2e-5
+    assert np.abs(flown[:, 2] - reference.airspeed_mps).max() < 5e-3

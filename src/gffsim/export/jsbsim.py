@@ -117,7 +117,7 @@ JSBSIM_HP_FTLBFPS = 550.0  # ft lbf/s per horsepower (hptoftlbssec)
 TABLE_TOLERANCE = 1e-6
 """Largest difference between a resampled table, interpolated linearly as JSBSim does, and the
 PCHIP of gffsim [-] (a coefficient; 1e-6 in C_L moves the GFF's trim alpha by 4e-7 rad)."""
-MAX_TABLE_ROWS = 4001
+MAX_TABLE_ROWS = 4001  # rows of one resampled table (a stall curve on 5 deg knots takes ~600)
 PLANETS = ("earth", "flat")
 FLAT_PLANET_RADIUS_M = 1.0e10  # benchmarks/jsbsim_model.py: curvature below 1e-8 rad in alpha
 
@@ -275,11 +275,11 @@ def resampled_table(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Knots at which a linear interpolant stays within ``tolerance`` of gffsim's PCHIP.
 
-    The PCHIP through the model file's knots (scipy.interpolate.PchipInterpolator along alpha,
-    the interpolation gffsim flies) is sampled on a uniform grid, refined by halving until the
-    linear interpolant of the samples is within ``tolerance`` of the PCHIP at the middle of every
-    interval and at quarter points (where the error of a linear interpolant of a smooth curve
-    is largest, h^2 |f''| / 8). The original knots are kept.
+    gffsim flies the PCHIP through the model file's knots (scipy.interpolate.PchipInterpolator
+    along alpha); JSBSim interpolates its tables linearly. On each interval the PCHIP is a cubic,
+    whose second derivative is linear, so the error of a linear interpolant with spacing h is at
+    most h^2 max|f''| / 8 with the maximum at the interval's ends: each interval is cut into the
+    fewest equal parts that bound it by ``tolerance``. The original knots are kept.
 
     Parameters
     ----------
@@ -299,32 +299,31 @@ def resampled_table(
     Raises
     ------
     InputError
-        If more than 4001 knots would be needed (a table that wiggles at the 1e-6 level).
+        If more than 4001 rows would be needed.
     """
     from scipy.interpolate import PchipInterpolator
 
     knots = np.asarray(alpha_rad, dtype=float)
-    data = np.asarray(values, dtype=float)
-    curve = PchipInterpolator(knots, data, axis=0)
-    per_interval = 1
-    while True:
-        fraction = np.arange(per_interval) / per_interval
-        grid = (knots[:-1, None] + np.diff(knots)[:, None] * fraction).ravel()
-        grid = np.append(grid, knots[-1])
-        samples = curve(grid)
-        worst = 0.0
-        for where in (0.25, 0.5, 0.75):
-            probe = grid[:-1] + where * np.diff(grid)
-            linear = samples[:-1] + where * np.diff(samples, axis=0)
-            worst = max(worst, float(np.max(np.abs(curve(probe) - linear))))
-        if worst <= tolerance:
-            return grid, samples
-        if grid.size > MAX_TABLE_ROWS:
-            raise InputError(
-                f"export: a table needs more than {MAX_TABLE_ROWS} rows for JSBSim's linear "
-                f"interpolation to stay within {tolerance:g} of gffsim's PCHIP"
-            )
-        per_interval *= 2
+    curve = PchipInterpolator(knots, np.asarray(values, dtype=float), axis=0)
+    curvature = curve.derivative(2)
+    widths = np.diff(knots)
+    inside = 1e-9 * widths  # the one-sided second derivatives at each interval's ends
+    ends = np.abs(
+        np.stack([curvature(knots[:-1] + inside), curvature(knots[1:] - inside)])
+    ).reshape(2, widths.size, -1)
+    largest = ends.max(axis=(0, 2))
+    parts = np.maximum(1, np.ceil(widths * np.sqrt(largest / (8.0 * tolerance)))).astype(int)
+    rows = int(parts.sum()) + 1
+    if rows > MAX_TABLE_ROWS:
+        raise InputError(
+            f"export: a table needs {rows} rows (more than {MAX_TABLE_ROWS}) for JSBSim's "
+            f"linear interpolation to stay within {tolerance:g} of gffsim's PCHIP"
+        )
+    grid = np.concatenate(
+        [knots[i] + widths[i] * np.arange(parts[i]) / parts[i] for i in range(widths.size)]
+        + [knots[-1:]]
+    )
+    return grid, curve(grid)
 
 
 def _table_1d(
