@@ -8,6 +8,7 @@ written model is loaded in JSBSim 1.3.
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -167,3 +168,33 @@ def test_the_readme_recipe_flies(tmp_path: Path, monkeypatch: Any) -> None:
     # 1 deg of elevator, trailing edge down, for 1 s: the nose goes down (alpha falls)
     trimmed = gffsim.trim(gffsim.load_aircraft("gff14"), 40.0, 100.0)
     assert namespace["alpha_rad"] < trimmed.alpha_rad - 0.05  # measured 0.0011 rad
+
+
+def test_a_model_file_with_a_lift_table_exports_it(capsys: Any, tmp_path: Path) -> None:
+    from scipy.interpolate import PchipInterpolator
+
+    model = tmp_path / "tabled.toml"
+    assert main(["aircraft", "export", "gff14", "--to", str(model), "--name", "tabled"]) == 0
+    text = model.read_text(encoding="utf-8")
+    alpha_deg = [-10.0, -5.0, 0.0, 5.0, 10.0, 15.0, 20.0, 25.0]
+    lift = [-0.52, -0.26, -0.01, 0.24, 0.49, 0.80, 1.05, 0.90]
+    table = f"[aerodynamics.tables]\nalpha_deg = {alpha_deg}\nCL = {lift}\n\n"
+    at = text.index("[propulsion]")
+    model.write_text(text[:at] + table + text[at:], encoding="utf-8")
+    capsys.readouterr()
+    code, _, err = run(
+        capsys, "export", "jsbsim", "--aircraft", str(model), "--to", str(tmp_path / "s")
+    )
+    assert code == 0, err
+    fdm = _jsbsim_at_reset(tmp_path / "s", "tabled")
+    # JSBSim's C_L at the trim alpha is the PCHIP of the file's table (to the 1e-6 resampling)
+    expected = PchipInterpolator([math.radians(a) for a in alpha_deg], lift)(fdm["aero/alpha-rad"])
+    assert fdm["aero/gffsim/CL"] == pytest.approx(float(expected), abs=1e-6)
+    trimmed = gffsim.trim(gffsim.load_aircraft(str(model)), 40.0, 100.0)
+    assert fdm["aero/alpha-rad"] == pytest.approx(trimmed.alpha_rad, abs=1e-12)
+
+
+def test_a_folder_under_a_file_is_refused(capsys: Any, tmp_path: Path) -> None:
+    (tmp_path / "plain").write_text("x")
+    code, _, err = run(capsys, "export", "jsbsim", "--to", str(tmp_path / "plain" / "sim"))
+    assert code == 2 and "is not a folder" in err and len(err.strip().splitlines()) == 1

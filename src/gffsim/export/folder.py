@@ -51,8 +51,10 @@ def check_export_folder(path: str | os.PathLike[str], *, label: str = "--to") ->
     if target.is_dir() and any(target.iterdir()):
         raise InputError(f"{where}: the folder exists and is not empty; give a new folder")
     parent = target.absolute().parent
-    if not parent.is_dir():
+    if not parent.exists():
         raise InputError(f"{where}: the folder {shown(parent)} does not exist")
+    if not parent.is_dir():
+        raise InputError(f"{where}: {shown(parent)} is not a folder")
     check_name_length(target.absolute(), label=label)
     try:
         probe = tempfile.mkdtemp(dir=parent, prefix=_STAGING_PREFIX)
