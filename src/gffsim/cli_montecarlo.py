@@ -38,6 +38,7 @@ from gffsim.cli import (
     INTERPOLATION_OPTION,
     MAX_DURATION_S,
     MAX_ELEVATOR_AMPLITUDE_DEG,
+    PILOT_OPTIONS,
     _check_start,
     _flight_condition,
     _flight_test_setup,
@@ -45,6 +46,7 @@ from gffsim.cli import (
     _read_maneuver_file,
     _with_options,
     load_aircraft,
+    pilot_from_options,
     vehicle_options,
 )
 from gffsim.cli_common import FiniteFloat, OutputPlan
@@ -428,6 +430,7 @@ def _elevator_amplitude() -> Callable[[Any], Any]:
 @_with_options(
     vehicle_options("Dryden turbulence (MIL-F-8785C, low altitude), each run with its own seed.")
 )
+@_with_options(PILOT_OPTIONS)
 @click.option(
     "--runs",
     "runs",
@@ -547,6 +550,9 @@ def montecarlo(
     actuator: bool,
     turbulence: str | None,
     turbulence_ramp_s: float | None,
+    pilot: str | None,
+    pilot_bandwidth_radps: float | None,
+    pilot_delay_s: float | None,
     runs: int,
     dispersions: tuple[str, ...],
     covariance_path: str | None,
@@ -573,6 +579,10 @@ def montecarlo(
     outside the plausible range) says why in status and stop_reason and has no reductions
     (null).
 
+    With --pilot hold (or crossover) each run is flown with the pilot in the loop, designed at
+    the run's own trim (docs/pilot.md): one run after the other through the compiled pilot
+    loop, each as gffsim simulate --seed <its seed> --pilot would fly it.
+
     Chunks are written as they finish; after an interruption, --resume flies the rest.
     """
     started = time.monotonic()
@@ -587,6 +597,7 @@ def montecarlo(
         raise InputError(f"--histories {histories}: more than --runs {runs}")
     if turbulence_ramp_s is not None and turbulence is None:
         raise InputError("--turbulence-ramp needs --turbulence")
+    pilot_spec = pilot_from_options(pilot, pilot_bandwidth_radps, pilot_delay_s)
     input_file = maneuver[len(_FILE_PREFIX) :] if maneuver.startswith(_FILE_PREFIX) else None
     if input_file is None:
         _check_start("--start", start_s, maneuver, "--maneuver", duration_s)
@@ -651,6 +662,7 @@ def montecarlo(
         histories=histories,
         history_every=history_every,
         step_s=step_s,
+        pilot=pilot_spec,
     )
     samples = history_sample_count(duration_s, step_s, history_every)
     if histories * samples > MAX_HISTORY_SAMPLES:
@@ -810,6 +822,15 @@ def _settings(plan: MonteCarloPlan, **given: Any) -> dict[str, Any]:
         "histories": plan.histories,
         "history_every": plan.history_every,
         "step_s": plan.step_s,
+        **(
+            {}
+            if plan.pilot is None
+            else {
+                "pilot": plan.pilot.kind,
+                "pilot_bandwidth_radps": plan.pilot.bandwidth,
+                "pilot_delay_s": plan.pilot.delay_s if plan.pilot.kind == "crossover" else None,
+            }
+        ),
     }
 
 
