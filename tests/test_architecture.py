@@ -61,6 +61,7 @@ CORE = [
     "windtunnel/liftcurve",
     "windtunnel/reduction",
     "windtunnel/report",
+    "windtunnel/aerotables",
     "flightdata/data",
     "flightdata/resample",
     "flightdata/smoothing",
