@@ -337,3 +337,32 @@ def test_the_engine_flies_a_throttle_step_and_its_settings_are_stored(tmp_path, 
     assert (stored["throttle_maneuver"], stored["throttle_amplitude"]) == ("step", 0.3)
     code, _, err = run(capsys, *[a for a in args if a != "--burn-fuel"], "--resume")
     assert code == 2 and "burn_fuel: stored true, now false" in err
+
+
+def test_the_pilot_holds_every_dispersed_run_and_its_settings_are_stored(tmp_path, capsys):
+    """Cm_alpha dispersed across zero: with fixed controls a 40 s doublet in light turbulence
+    loses the statically unstable run (Cm_alpha +0.042: alpha leaves the model at 7.3 s) and
+    lets the others wander by 15-20 m; with the hold (designed at each run's trim) every run
+    completes, the unstable one after a 27 m dip while hands-off, the others within 5 m."""
+    common = ["montecarlo", "--airspeed", "40", "--altitude", "100", "--duration", "40",
+              "--maneuver", "doublet", "--runs", "6", "--seed", "3", "--turbulence", "light",
+              "--disperse", "Cm_alpha_per_rad=normal:-0.0121:0.03", "--no-plots"]  # fmt: skip
+    code, _, err = run(capsys, *common, "--out", str(tmp_path / "fixed"))
+    assert code == 0, err
+    code, _, err = run(capsys, *common, "--pilot", "hold", "--out", str(tmp_path / "held"))
+    assert code == 0, err
+    fixed, held = summary(tmp_path / "fixed").to_pydict(), summary(tmp_path / "held").to_pydict()
+    assert fixed["seed"] == held["seed"]
+    unstable = [c > 0 for c in held["Cm_alpha_per_rad"]]
+    assert unstable.count(True) == 1
+    assert fixed["stop_reason"][unstable.index(True)] != "completed"
+    assert max(fixed["altitude_max_m"]) > 115.0
+    assert held["stop_reason"] == ["completed"] * 6
+    stable = [i for i, u in enumerate(unstable) if not u]
+    assert all(
+        abs(held[f"altitude_{w}_m"][i] - 100.0) < 5.0 for i in stable for w in ("min", "max")
+    )
+    stored = json.loads((tmp_path / "held" / "run.json").read_text())
+    assert (stored["pilot"], stored["pilot_bandwidth_radps"]) == ("hold", 2.5)
+    code, _, err = run(capsys, *common, "--out", str(tmp_path / "bad"), "--pilot-delay", "0.2")
+    assert code == 2 and "--pilot-delay needs --pilot" in err

@@ -431,3 +431,45 @@ def test_turbulent_runs_beyond_the_gust_limit_are_flown_and_unchanged(gff14, mon
         assert np.array_equal(column, split.columns[name]), name
     assert np.array_equal(together.histories, split.histories)
     assert split.history_runs.tolist() == [0, 1, 2]
+
+
+# ------------------------------------------------------------------------------- the pilot
+
+
+def test_a_piloted_run_is_simulate_with_the_pilot_at_its_own_trim(gff14):
+    """Run 2 of a piloted Monte Carlo is gffsim simulate of its own aircraft (mass drawn),
+    from its own trim, with its turbulence seed and the pilot designed there."""
+    from gffsim.pilot import Pilot
+    from gffsim.vehicle import FlightTestSetup
+
+    elevator = doublet(math.radians(1.0), 1.0, 0.5)
+    p = plan(
+        gff14,
+        "mass_kg=uniform:18:22",
+        elevator=elevator,
+        duration_s=20.0,
+        runs=3,
+        histories=3,
+        turbulence="moderate",
+        pilot=Pilot(),
+    )
+    chunk = fly_chunk(p, 0, 3)
+    assert chunk.columns["status"].tolist() == ["flown"] * 3
+    mass = float(chunk.columns["mass_kg"][2])
+    aircraft = gff14.replace(mass_kg=mass)
+    alone = simulate(
+        aircraft,
+        trim(aircraft, 40.0, 100.0),
+        20.0,
+        elevator=elevator,
+        setup=FlightTestSetup(turbulence="moderate", seed=int(chunk.columns["seed"][2])),
+        rate_hz=100.0,
+        pilot=Pilot(),
+    )
+    assert chunk.columns["altitude_min_m"][2] == pytest.approx(alone.altitude_m.min(), abs=1e-9)
+    assert chunk.columns["airspeed_max_mps"][2] == pytest.approx(alone.airspeed_mps.max(), abs=1e-9)
+    height = chunk.histories[2, :, OUTPUT_NAMES.index("altitude_m")]
+    np.testing.assert_allclose(height, alone.altitude_m, atol=1e-9)
+    # the runs differ (their masses and gusts), and each is held: back near 100 m by 20 s
+    assert np.ptp(chunk.columns["altitude_min_m"]) > 0.01
+    assert np.all(np.abs(chunk.histories[:, -1, OUTPUT_NAMES.index("altitude_m")] - 100) < 5.0)
