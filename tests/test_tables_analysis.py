@@ -312,3 +312,47 @@ def test_the_papers_loop_estimates_what_the_tables_leave(linear):
     assert _estimable(tabulated) == ["CD0", "Cm_q_per_rad", "Cm_delta_e_per_rad"]
     assert "C_L, C_m against alpha" in _held_text(tabulated)
     assert "2.8648 /rad" in _held_text(linear)
+
+
+def test_a_nonlinear_trim_balances_the_tables_by_hand(linear):
+    """Curved C_L, C_D and C_m(alpha, delta_e) tables whose elevator power halves beyond
+    +-10 deg: the trim's forces and moment, rebuilt with scipy's PCHIP along alpha and np.interp
+    between elevator columns, balance (eqs 9, 10, 12); and the elevator of the closed form
+    (before the Newton polish) is already the trim's, the table being linear in delta_e."""
+    from scipy.interpolate import PchipInterpolator
+
+    from gffsim.trim import _thrust_and_elevator
+
+    lift = 0.05 + 4.0 * ALPHA_RAD - 3.0 * np.clip(ALPHA_RAD, 0, None) ** 2
+    drag = 0.03 + 0.9 * ALPHA_RAD**2
+    power = np.where(
+        np.abs(ELEVATOR_RAD) <= math.radians(10.0),
+        ELEVATOR_RAD,
+        np.sign(ELEVATOR_RAD)
+        * (math.radians(10.0) + 0.5 * (np.abs(ELEVATOR_RAD) - math.radians(10.0))),
+    )
+    grid = 0.15 - 0.4 * ALPHA_RAD[:, None] - 0.8 * ALPHA_RAD[:, None] ** 2 - 0.5 * power[None, :]
+    tables = AeroTables(
+        tuple(ALPHA_RAD),
+        lift=tuple(lift),
+        drag=tuple(drag),
+        elevator_rad=tuple(ELEVATOR_RAD),
+        pitching_moment_elevator=tuple(tuple(row) for row in grid),
+    )
+    aircraft = linear.replace(aero_tables=tables, thrust_offset_z_m=0.02)
+    checked = 0
+    for v in (24.0, 30.0, 40.0):
+        t = gffsim.trim(aircraft, v, 100.0, math.radians(2.0))
+        a, e, thrust, gamma = t.alpha_rad, t.elevator_rad, t.thrust_N, t.gamma_rad
+        qs = 0.5 * float(isa(100.0).density_kgpm3) * v**2 * aircraft.wing_area_m2
+        w = aircraft.mass_kg * GRAVITY_MPS2
+        cl, cd = PchipInterpolator(ALPHA_RAD, lift)(a), PchipInterpolator(ALPHA_RAD, drag)(a)
+        columns = PchipInterpolator(ALPHA_RAD, grid, axis=0)(a)
+        cm = np.interp(e, ELEVATOR_RAD, columns)
+        assert thrust * math.cos(a) - qs * cd - w * math.sin(gamma) == pytest.approx(0, abs=1e-8)
+        assert qs * cl + thrust * math.sin(a) - w * math.cos(gamma) == pytest.approx(0, abs=1e-8)
+        assert cm + thrust * 0.02 / (qs * aircraft.mean_chord_m) == pytest.approx(0, abs=1e-12)
+        guess = _thrust_and_elevator(a, aircraft, v, gamma, qs)[1]
+        assert float(guess) == pytest.approx(e, abs=1e-12)
+        checked += abs(e) > math.radians(10.0)  # some trims need the weaker outer segment
+    assert checked == 2  # 15 and 20 deg at 30 and 40 m/s
