@@ -28,7 +28,7 @@ from gffsim.analysis.handling import handling_qualities
 from gffsim.analysis.linearize import linearize
 from gffsim.analysis.modes import modal_analysis
 from gffsim.atmosphere import GRAVITY_MPS2, isa
-from gffsim.batch import _airframe_step_limit
+from gffsim.batch import _airframe_step_limit, simulate_batch
 from gffsim.dynamics.kernel import kernel_parameters
 from gffsim.errors import InputError, TrimError
 from gffsim.parameters import ParameterSet
@@ -125,6 +125,13 @@ def test_tables_of_the_linear_model_fly_and_linearise_as_the_linear_model(linear
     assert runs[5] == pytest.approx(runs[2], rel=1e-9)
     # the doublet is felt: the run is not the trim held
     assert np.ptp(runs[0].states[:, 1]) > 1e-3
+    # the batch path (its own step cap from the tables' slopes) flies them the same
+    batches = [
+        simulate_batch(aircraft, gffsim.trim(aircraft, 30.0, 100.0), 20.0, elevator=doublet)
+        for aircraft in (linear, tabulated)
+    ]
+    np.testing.assert_allclose(batches[1].grid_s, batches[0].grid_s, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(batches[1].final_states, batches[0].final_states, rtol=0, atol=1e-9)
     assert minimum_drag_airspeed_mps(tabulated, 100.0) == pytest.approx(
         minimum_drag_airspeed_mps(linear, 100.0), rel=1e-9
     )

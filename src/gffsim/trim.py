@@ -321,11 +321,14 @@ def _range_error(airspeed: float, needed: float, limit: float, *, too_slow: bool
 def _stall_error(airspeed: float, needed_lift: float, max_lift: tuple[float, float]) -> TrimError:
     """The trim needs more lift than the table's C_L,max (``max_lift``: C_L,max, its alpha)."""
     cl_max, alpha_stall = max_lift
-    needed_text = f"C_L = {needed_lift:.4g}" if np.isfinite(needed_lift) else "more lift"
+    digits = 4  # enough to tell the two apart just below the stall speed
+    while digits < 12 and f"{needed_lift:.{digits}g}" == f"{cl_max:.{digits}g}":
+        digits += 1
+    needed_text = f"C_L = {needed_lift:.{digits}g}" if np.isfinite(needed_lift) else "more lift"
     return TrimError(
         f"no trim at {airspeed:g} m/s: it needs {needed_text} at the stall, above the lift "
-        f"table's maximum C_L,max = {cl_max:.4g} at alpha = {np.degrees(alpha_stall):.2f} deg "
-        "(too slow)",
+        f"table's maximum C_L,max = {cl_max:.{digits}g} at alpha = "
+        f"{np.degrees(alpha_stall):.2f} deg (too slow)",
         reason="lift_above_max",
         value=float(needed_lift),
         limit=cl_max,
