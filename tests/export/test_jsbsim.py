@@ -324,3 +324,52 @@ def test_the_aircraft_sits_on_its_gear(jsbsim_of: Callable[..., Any], gff14: Air
     assert fdm["position/h-agl-ft"] * FT_M == pytest.approx(0.1 * gff14.span_m * 0.98, rel=0.01)
     assert abs(fdm["velocities/v-down-fps"]) < 1e-3
     fdm["simulation/do_simple_trim"] = 2  # raises if JSBSim's ground trim fails
+
+
+@pytest.mark.parametrize(
+    ("name", "export_at", "trim_at"),
+    [("gff14", (40.0, 100.0), (60.0, 100.0)), ("gff-concept", (180.0, 3000.0), (220.0, 3000.0))],
+)
+def test_jsbsim_s_own_trim_finds_gffsim_s(
+    jsbsim_of: Callable[..., Any], name: str, export_at: Any, trim_at: Any
+) -> None:
+    # JSBSim's trimmer (FGTrim, longitudinal: alpha, pitch trim, throttle) through the export's
+    # stick, servo, throttle law and spool, from off-trim at another speed, against gffsim's
+    # trim there: a second solver. Measured for gff14: 1.8e-7 rad, 6e-7 rad, 5e-6 N.
+    aircraft = gffsim.load_aircraft(name)
+    exported = gffsim.trim(aircraft, *export_at)
+    target = gffsim.trim(aircraft, *trim_at)
+    fdm = jsbsim_of(export_jsbsim(aircraft, exported, planet="flat"), match_density=True)
+    fdm["ic/vt-fps"] = trim_at[0] / FT_M
+    fdm["ic/alpha-rad"] = target.alpha_rad + 0.01
+    fdm["ic/gamma-rad"] = 0.0
+    assert fdm.run_ic()
+    fdm["simulation/do_simple_trim"] = 1  # raises if JSBSim's trim fails
+    assert fdm["aero/alpha-rad"] == pytest.approx(target.alpha_rad, abs=2e-6)
+    assert fdm["fcs/elevator-pos-rad"] == pytest.approx(target.elevator_rad, abs=5e-6)
+    assert fdm["propulsion/engine/thrust-lbs"] * LBF_N == pytest.approx(target.thrust_N, rel=1e-5)
+
+
+def test_after_run_ic_the_engine_runs_at_the_trim_thrust(
+    jsbsim_of: Callable[..., Any], gff14: Aircraft
+) -> None:
+    # the throttle lever untouched (JSBSim loads it at 0): the spool starts at the trim thrust
+    # and, hands off, the lever at 0 spools it down toward idle as gffsim's law does
+    trimmed = gffsim.trim(gff14, 40.0, 100.0)
+    fdm = jsbsim_of(export_jsbsim(gff14, trimmed), throttle=False)
+    assert fdm["fcs/throttle-cmd-norm"] == 0.0
+    assert fdm["fcs/gffsim/thrust-lbf"] * LBF_N == pytest.approx(trimmed.thrust_N, rel=1e-14)
+    assert fdm["fcs/elevator-pos-rad"] == pytest.approx(trimmed.elevator_rad, abs=1e-15)
+    state = trimmed.thrust_N
+    engine = gff14.engine
+    assert engine is not None
+    for _ in range(3):  # each step: the exact solution of the spool toward idle
+        fdm.run()
+        state = rate_limited_lag_step(
+            state,
+            gff14.thrust_idle_N,
+            engine.spool_down_time_constant_s,
+            engine.thrust_rate_limit_Nps,
+            1e-3,
+        )
+        assert fdm["propulsion/engine/thrust-lbs"] * LBF_N == pytest.approx(state, rel=1e-12)

@@ -45,10 +45,13 @@ The model is gffsim's longitudinal model of COB-2021-1010 eqs 9-19, in JSBSim's 
   its input, and a direct thruster; the engine's input ``fcs/throttle-pos-norm`` is then the
   spool thrust over T_max (not the throttle lever).
 - **Trim**: the aircraft file holds the trim of the export in initial property values: the
-  servo and the spool start at the trim deflection and thrust, the trim deflection is the
-  elevator bias (stick centred = trimmed), and the trim throttle is
-  ``fcs/gffsim/trim-throttle-norm`` (JSBSim's initial conditions cannot set a property, and the
-  throttle lever is the pilot's: set ``fcs/throttle-cmd-norm`` to it to hold the trim thrust).
+  trim deflection is the elevator bias (stick centred = trimmed), the spool starts at the trim
+  thrust, and the trim throttle is ``fcs/gffsim/trim-throttle-norm`` (JSBSim's initial
+  conditions cannot set a property, and the throttle lever is the pilot's: set
+  ``fcs/throttle-cmd-norm`` to it to hold the trim thrust). With time stopped (``run_ic()`` and
+  JSBSim's own trim) the servo and spool take their commands at once, as JSBSim's actuators do
+  while it trims, the spool only once a throttle has been set, so that JSBSim's trimmer works
+  through them and the first ``run_ic()`` keeps the trim thrust.
 - **Planet**: by default JSBSim's own Earth (WGS84 ellipsoid, rotating, J2 gravity), which
   ArduPilot SITL and FlightGear fly; ``planet="flat"`` writes instead a still sphere of
   10^10 m radius whose gravity is g0 at the trim altitude, the flat Earth of gffsim's equations
@@ -579,12 +582,15 @@ def _lag_components(
     up_s: float,
     down_s: float,
     rate: float,
+    at_rest: ET.Element,
 ) -> list[ET.Element]:
     """fcs components that step ``state`` to the exact solution of the rate-limited lag.
 
     Three components write ``<prefix>-error`` (u - x), ``<prefix>-tau-s`` (the time constant by
     the sign of the error) and the new state, in that order, each step
-    (:func:`rate_limited_lag_step` in JSBSim functions).
+    (:func:`rate_limited_lag_step` in JSBSim functions). With time stopped (``simulation/dt``
+    zero: ``run_ic()`` and JSBSim's trim) the state is ``at_rest`` instead, as JSBSim's own
+    actuators pass their command through while it trims.
     """
     error_name, tau_name = f"{prefix}-error", f"{prefix}-tau-s"
     error = _el("fcs_function", name=error_name)
@@ -652,14 +658,11 @@ def _lag_components(
         "description",
         "exact step of dx/dt = clip((u - x)/T, -R, R) with u held: x = u - sign(e) |e|(dt)",
     )
+    stepped = _op("difference", _p(command), _op("product", _op("sign", _p(error_name)), left))
     step.append(
         _op(
             "function",
-            _op(
-                "difference",
-                _p(command),
-                _op("product", _op("sign", _p(error_name)), left),
-            ),
+            _op("ifthen", _op("gt", _p("simulation/dt"), _v(0.0)), stepped, at_rest),
         )
     )
     _sub(step, "output", state)
@@ -681,6 +684,7 @@ def _flight_control(aircraft: Aircraft, trim: TrimResult, throttle: float | None
             throttle if throttle is not None else 0.0,
             "throttle of the export's trim [-]: set fcs/throttle-cmd-norm to it",
         ),
+        ("fcs/gffsim/throttle-moved", 0.0, "1 once fcs/throttle-cmd-norm has left 0"),
     ]
     for name, value, _ in declared:
         fcs.append(ET.Comment(f" {name}: {_} "))
@@ -718,6 +722,7 @@ def _flight_control(aircraft: Aircraft, trim: TrimResult, throttle: float | None
                 servo.time_constant_s,
                 servo.time_constant_s,
                 servo.rate_limit_radps,
+                at_rest=_p("fcs/gffsim/elevator-command-rad"),
             )
         )
         source = "fcs/gffsim/elevator-rad"
@@ -730,6 +735,19 @@ def _flight_control(aircraft: Aircraft, trim: TrimResult, throttle: float | None
     _sub(position, "output", "fcs/elevator-pos-rad")
 
     engine = _sub(fcs, "channel", name="Throttle")
+    moved = _sub(engine, "fcs_function", name="fcs/gffsim/throttle-latch")
+    _sub(moved, "description", "latches 1 the first time the throttle is away from 0")
+    moved.append(
+        _op(
+            "function",
+            _op(
+                "max",
+                _p("fcs/gffsim/throttle-moved"),
+                _op("ifthen", _op("nq", _p("fcs/throttle-cmd-norm"), _v(0.0)), _v(1.0), _v(0.0)),
+            ),
+        )
+    )
+    _sub(moved, "output", "fcs/gffsim/throttle-moved")
     lever = _sub(engine, "fcs_function", name="fcs/gffsim/thrust-command-lbf")
     _sub(lever, "description", "T_cmd = T_idle + clip(throttle, 0, 1) (T_max - T_idle) [lbf]")
     lever.append(
@@ -756,6 +774,17 @@ def _flight_control(aircraft: Aircraft, trim: TrimResult, throttle: float | None
                 spool.spool_up_time_constant_s,
                 spool.spool_down_time_constant_s,
                 spool.thrust_rate_limit_Nps / LBF_N,
+                # at rest: the commanded thrust once a throttle is set; before that (the lever
+                # at 0, as JSBSim loads it) the initial trim thrust
+                # at rest: the commanded thrust, as JSBSim's actuators do while it trims; but
+                # the initial trim thrust until a throttle has ever been set (JSBSim loads the
+                # lever at 0, and after load_ic and run_ic the engine runs at the trim thrust)
+                at_rest=_op(
+                    "ifthen",
+                    _op("gt", _p("fcs/gffsim/throttle-moved"), _v(0.0)),
+                    _p("fcs/gffsim/thrust-command-lbf"),
+                    _p("fcs/gffsim/thrust-lbf"),
+                ),
             )
         )
     else:
