@@ -67,6 +67,7 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "_stop_share", False),
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
+    ("gffsim.pilot.loop", "pilot_loop", False),
 )
 
 # functions whose NumPy form is not numba's: the compiled copy is made from this twin instead;
@@ -140,6 +141,7 @@ def compiled(*, linear: bool = False) -> types.SimpleNamespace:
 
     from gffsim import actuators, atmosphere, integrator, propulsion
     from gffsim.dynamics import kernel, tables
+    from gffsim.pilot import loop as pilot_loop
 
     modules = {
         "gffsim.actuators": actuators,
@@ -148,6 +150,7 @@ def compiled(*, linear: bool = False) -> types.SimpleNamespace:
         "gffsim.dynamics.tables": tables,
         "gffsim.dynamics.kernel": kernel,
         "gffsim.integrator": integrator,
+        "gffsim.pilot.loop": pilot_loop,
     }
     digest = _digest(list(modules.values()))
     namespaces: dict[str, dict[str, Any]] = {
