@@ -15,8 +15,6 @@ where it is.
 from __future__ import annotations
 
 import math
-import types
-from functools import cache
 from typing import Any
 
 import numpy as np
@@ -214,23 +212,6 @@ def pilot_loop(
     return n, 0
 
 
-@cache
-def _compiled_loop() -> Any:
-    """The numba copy of :func:`pilot_loop`: gffsim._numba's when it lists the loop, else a
-    copy made here whose callees are gffsim._numba's compiled kernel (not cached on disk)."""
-    from gffsim import _numba
-
-    kernel = _numba.compiled()
-    if hasattr(kernel, "pilot_loop"):
-        return kernel.pilot_loop
-    import numba
-
-    callees = ("rk4_step", "flow", "limit_margins", "local_density")
-    namespace = {**globals(), **{name: getattr(kernel, name) for name in callees}}
-    clone = types.FunctionType(pilot_loop.__code__, namespace, "pilot_loop")
-    return numba.njit(cache=False)(clone)
-
-
 def fly_piloted(
     p: NDArray[np.float64],
     z0: NDArray[np.float64],
@@ -311,7 +292,9 @@ def fly_piloted(
         pilot_out,
     )
     if compiled:
-        flown, fired = _compiled_loop()(*arguments)
+        from gffsim import _numba
+
+        flown, fired = _numba.for_parameters(arguments[0]).pilot_loop(*arguments)
     else:
         with np.errstate(all="ignore"):
             flown, fired = pilot_loop(*arguments)
