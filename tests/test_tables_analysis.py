@@ -363,3 +363,33 @@ def test_a_nonlinear_trim_balances_the_tables_by_hand(linear):
         assert float(guess) == pytest.approx(e, abs=1e-12)
         checked += abs(e) > math.radians(10.0)  # some trims need the weaker outer segment
     assert checked == 2  # 15 and 20 deg at 30 and 40 m/s
+
+
+def test_the_minimum_drag_speed_of_tables_against_scipy(linear):
+    """With C_L and C_D tables (the polar of eq 17 sampled at 2 deg), the speed of the largest
+    C_L / C_D, found independently by scipy's bounded minimiser on scipy's PCHIP of the same
+    knots; near the polar's own C_L* = sqrt(C_D0 / k) (30.00 against 30.25 m/s)."""
+    from scipy.interpolate import PchipInterpolator
+    from scipy.optimize import minimize_scalar
+
+    d, k = linear.aero, linear.induced_drag_factor
+    lift = d.cl0 + d.cl_alpha_per_rad * ALPHA_RAD
+    drag = d.cd0 + k * lift**2
+    aircraft = linear.replace(
+        aero_tables=AeroTables(tuple(ALPHA_RAD), lift=tuple(lift), drag=tuple(drag))
+    )
+    cl, cd = PchipInterpolator(ALPHA_RAD, lift), PchipInterpolator(ALPHA_RAD, drag)
+    best = minimize_scalar(
+        lambda a: -cl(a) / cd(a),
+        bounds=(0.0, math.radians(20.0)),
+        method="bounded",
+        options={"xatol": 1e-12},
+    )
+    rho = float(isa(100.0).density_kgpm3)
+    w = linear.mass_kg * GRAVITY_MPS2
+    by_scipy = math.sqrt(2 * w / (rho * linear.wing_area_m2 * float(cl(best.x))))
+    assert minimum_drag_airspeed_mps(aircraft, 100.0) == pytest.approx(by_scipy, rel=1e-6)
+    # within 1 % of the polar's: PCHIP of the sampled parabola is not the parabola (its knot
+    # slopes are harmonic means of the secants, not the parabola's slopes)
+    polar = minimum_drag_airspeed_mps(linear, 100.0)
+    assert minimum_drag_airspeed_mps(aircraft, 100.0) == pytest.approx(polar, rel=1e-2)
