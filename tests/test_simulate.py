@@ -750,3 +750,30 @@ def test_samples_on_the_step_ends_equal_those_of_the_continuous_extension(gff14,
     a = simulate(gff14, trim_40mps, 30.0, elevator=nose_up, rate_hz=100.0)
     b = simulate(gff14, trim_40mps, 30.0, elevator=nose_up, rate_hz=300.0)
     assert a.stopped_early and a.stop_time_s == pytest.approx(b.stop_time_s, abs=1e-12)
+
+
+# --- a pilot in the loop ----------------------------------------------------------------------
+
+
+def test_a_designed_pilot_is_flown_as_given_and_a_mismatched_one_refused(gff14, trim_40mps):
+    """A PilotDesign passed in is the one flown (the same run as designing it in simulate);
+    one designed without the servo and spool is refused for a run that flies them."""
+    from gffsim.errors import InputError
+    from gffsim.inputs import doublet
+    from gffsim.pilot import Pilot, design_pilot
+    from gffsim.vehicle import FlightTestSetup
+
+    setup = FlightTestSetup(engine=True, actuator=True)
+    design = design_pilot(gff14, trim_40mps, Pilot(), engine=True, servo=True)
+    elevator = doublet(0.01, 1.0, 0.5)
+    given = simulate(gff14, trim_40mps, 12.0, elevator=elevator, setup=setup, pilot=design)
+    designed = simulate(gff14, trim_40mps, 12.0, elevator=elevator, setup=setup, pilot=Pilot())
+    assert given.pilot is design
+    np.testing.assert_array_equal(given.table(), designed.table())
+    assert "attitude hold 2.5 rad/s" in given.title
+    assert given.columns[-2:] == ("pilot_elevator_rad", "pilot_throttle")
+    rigid = design_pilot(gff14, trim_40mps, Pilot())
+    with pytest.raises(InputError, match="designed with servo False and engine False"):
+        simulate(gff14, trim_40mps, 5.0, setup=setup, pilot=rigid)
+    with pytest.raises(InputError, match="pilot must be a Pilot or a PilotDesign"):
+        simulate(gff14, trim_40mps, 5.0, pilot="hold")

@@ -159,3 +159,36 @@ def test_simulate_refuses_a_pilot_from_a_given_state(
 ) -> None:
     with pytest.raises(InputError, match="a pilot needs a trim"):
         simulate(gff14, trim_40mps.state, 5.0, base_inputs=trim_40mps.inputs, pilot=Pilot())
+
+
+def test_a_table_of_the_linear_derivatives_is_held_as_the_linear_aircraft(
+    gff14: Aircraft, trim_40mps: TrimResult
+) -> None:
+    """The tables are transparent to the pilot: C_L tabulated from C_L0 + C_L_alpha alpha
+    (PCHIP of a straight line is the line) designs the same gains and flies the same held
+    doublet, to 1e-9."""
+    from gffsim.aircraft import AeroTables
+    from gffsim.trim import trim
+
+    alpha = np.radians(np.arange(-10.0, 26.0, 1.0))
+    lift = gff14.aero.cl0 + gff14.aero.cl_alpha_per_rad * alpha
+    tabulated = gff14.replace(aero_tables=AeroTables(alpha_rad=tuple(alpha), lift=tuple(lift)))
+    manoeuvre = doublet(math.radians(1.0), 1.0, 0.5)
+    table_run = simulate(
+        tabulated,
+        trim(tabulated, 40.0, 100.0),
+        30.0,
+        elevator=manoeuvre,
+        setup=HARDWARE,
+        pilot=Pilot(),
+    )
+    linear_run = simulate(
+        gff14, trim_40mps, 30.0, elevator=manoeuvre, setup=HARDWARE, pilot=Pilot()
+    )
+    np.testing.assert_allclose(
+        table_run.pilot.gains,  # type: ignore[union-attr]
+        linear_run.pilot.gains,  # type: ignore[union-attr]
+        rtol=1e-6,
+        atol=1e-9,
+    )
+    assert np.max(np.abs(table_run.states - linear_run.states)) < 1e-9
