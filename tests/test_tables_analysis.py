@@ -393,3 +393,20 @@ def test_the_minimum_drag_speed_of_tables_against_scipy(linear):
     # slopes are harmonic means of the secants, not the parabola's slopes)
     polar = minimum_drag_airspeed_mps(linear, 100.0)
     assert minimum_drag_airspeed_mps(aircraft, 100.0) == pytest.approx(polar, rel=1e-2)
+
+
+def test_linearisation_sees_the_tables_local_slope(linear, stalling):
+    """Below 16 deg the stall table is the straight line C_L = 1.2 (alpha + 2 deg) / 20 deg,
+    steeper than the model file's C_L_alpha: the tabulated aircraft's A and B are those of a
+    linear aircraft with that line (eq 18), not of its own linear fields."""
+    slope = CL_MAX / math.radians(20.0)
+    line = linear.replace(cl_alpha_per_rad=slope, cl0=slope * math.radians(2.0))
+    t_table, t_line = gffsim.trim(stalling, 30.0, 100.0), gffsim.trim(line, 30.0, 100.0)
+    assert t_table.alpha_rad == pytest.approx(t_line.alpha_rad, abs=1e-12)
+    a, b = linearize(stalling, t_table), linearize(line, t_line)
+    np.testing.assert_allclose(a.A, b.A, rtol=1e-8, atol=1e-9)
+    np.testing.assert_allclose(a.B, b.B, rtol=1e-8, atol=1e-9)
+    own = linearize(linear, gffsim.trim(linear, 30.0, 100.0))
+    z_alpha = a.index("alpha_rad")
+    # the slopes differ: Z_alpha / V is -2.92 /s with the table, -2.44 /s with C_L_alpha = 2.86
+    assert a.A[z_alpha, z_alpha] < own.A[z_alpha, z_alpha] - 0.4
