@@ -194,3 +194,27 @@ def test_settling_time_is_that_of_the_slowest_pole(gff14: Aircraft, trim_40mps: 
     design = design_pilot(gff14, trim_40mps, Pilot())
     # the altitude pair at 2.5 / 6 rad/s, zeta 0.7: 4 / (0.7 x 0.4167) = 13.71 s
     assert design.settling_time_s == pytest.approx(4.0 / (0.7 * 2.5 / 6.0), rel=1e-9)
+
+
+def test_crossover_closed_loop_is_that_of_the_nonlinear_flight(
+    gff14: Aircraft, trim_40mps: TrimResult
+) -> None:
+    """The crossover pilot's whole loop (its delay line, the outer regulator) as predicted:
+    the central-difference eigenvalues of one sample of the real loop, compared in the z plane
+    (the delay line's poles sit at z = 0)."""
+    design = design_pilot(gff14, trim_40mps, Pilot(kind=CROSSOVER))
+    m = design.closed_loop.shape[0]
+    assert m == 5 + 2 + 10  # the airframe, two integrators, 0.2 s of 20 ms samples
+    steps = np.full(m, 1e-6)
+    jacobian = np.empty((m, m))
+    for j in range(m):
+        e = np.zeros(m)
+        e[j] = steps[j]
+        up = one_period(gff14, trim_40mps, design, e)
+        down = one_period(gff14, trim_40mps, design, -e)
+        jacobian[:, j] = (up - down) / (2 * steps[j])
+    np.testing.assert_allclose(jacobian, design.closed_loop, rtol=0, atol=1e-6)
+    measured = np.linalg.eigvals(jacobian)
+    predicted = np.linalg.eigvals(design.closed_loop)
+    for z in predicted[np.abs(predicted) > 0.5]:  # the airframe's and the loops' poles
+        assert np.min(np.abs(measured - z)) < 1e-6, z
