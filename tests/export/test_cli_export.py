@@ -137,10 +137,11 @@ def test_a_failed_write_leaves_nothing(tmp_path: Path) -> None:
     assert list(tmp_path.iterdir()) == []  # neither the folder nor its staging copy
 
 
-def test_export_help_loads_no_heavy_module() -> None:
-    # `gffsim export jsbsim --help` must not import jsbsim, scipy, numba or the trim
+@pytest.mark.parametrize("words", [["export", "--help"], ["export", "jsbsim", "--help"]])
+def test_export_help_loads_no_heavy_module(words: list[str]) -> None:
+    # `gffsim export [jsbsim] --help` must not import jsbsim, scipy, numba or the trim
     code = (
-        "import sys\nfrom gffsim.cli import main\ntry:\n    main(['export', 'jsbsim', '--help'])\n"
+        f"import sys\nfrom gffsim.cli import main\ntry:\n    main({words!r})\n"
         "except SystemExit:\n    pass\nimport json\n"
         "sys.stderr.write('MODULES ' + json.dumps(sorted(sys.modules)))"
     )
@@ -148,7 +149,7 @@ def test_export_help_loads_no_heavy_module() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False
     )
     loaded = set(json.loads(done.stderr[done.stderr.rfind("MODULES ") + 8 :]))
-    assert "--flat-earth" in done.stdout
+    assert ("--flat-earth" if "jsbsim" in words else "jsbsim") in done.stdout
     # (the model-file reader is loaded, as by every command's help: it lists the built-in names)
     heavy = {"jsbsim", "scipy", "numba", "matplotlib", "gffsim.trim", "gffsim.export"}
     assert not {m for m in loaded if m.split(".")[0] in heavy or m in heavy}

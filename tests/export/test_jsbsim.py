@@ -373,3 +373,36 @@ def test_after_run_ic_the_engine_runs_at_the_trim_thrust(
             1e-3,
         )
         assert fdm["propulsion/engine/thrust-lbs"] * LBF_N == pytest.approx(state, rel=1e-12)
+
+
+@pytest.mark.parametrize("offset_m", [0.05, -0.05])
+def test_the_thrust_line_offset_is_in_balance_in_jsbsim(
+    jsbsim_of: Callable[..., Any], gff14: Aircraft, offset_m: float
+) -> None:
+    # eq 12's thrust moment F_T Z_E (Z_E down; JSBSim's z up): the wrong sign would leave
+    # JSBSim's qdot at 2 F_T Z_E / I_yy = 0.7 rad/s^2 at the gffsim trim, not 1e-9
+    aircraft = gff14.replace(thrust_offset_z_m=offset_m)
+    trimmed = gffsim.trim(aircraft, 40.0, 100.0)
+    fdm = jsbsim_of(export_jsbsim(aircraft, trimmed, planet="flat"), match_density=True)
+    fdm.run()
+    assert abs(fdm["accelerations/qdot-rad_sec2"]) < 1e-9
+    assert abs(fdm["accelerations/wdot-ft_sec2"] * FT_M) < 1e-9
+
+
+def test_the_flightgear_file_points_at_the_model(gff14: Aircraft, trim_40mps: Any) -> None:
+    import xml.etree.ElementTree as ET
+
+    export = export_jsbsim(gff14, trim_40mps, name="gff14_fg")
+    root = ET.fromstring(_written(export, "gff14_fg-set.xml"))
+    assert root.tag == "PropertyList"
+    assert root.findtext("sim/flight-model") == "jsb"
+    assert root.findtext("sim/aero") == "gff14_fg"  # aircraft/gff14_fg/gff14_fg.xml beside it
+    assert f"aircraft/{export.name}/{export.name}.xml" in export.files
+
+
+def test_an_aircraft_name_that_is_no_file_name_asks_for_name(
+    gff14: Aircraft, trim_40mps: Any
+) -> None:
+    with pytest.raises(InputError, match="give --name"):
+        export_jsbsim(gff14.replace(name="GFF 14 %"), trim_40mps)
+    assert export_jsbsim(gff14.replace(name="GFF 14 %"), trim_40mps, name="gff").name == "gff"

@@ -1078,6 +1078,11 @@ def export_jsbsim(
     -------
     JSBSimExport
     """
+    if name is None and not _NAME.match(str(aircraft.name)):
+        raise InputError(
+            f"aircraft name {shown(str(aircraft.name))!r} is not a JSBSim model name (letters, "
+            "digits, '_', '-' and '.'): give --name"
+        )
     model = check_model_name(name if name is not None else str(aircraft.name))
     folder = f"aircraft/{model}"
     files = {
