@@ -682,6 +682,8 @@ FLOAT_OPTIONS = [
     ("modes --airspeed 40 --altitude 100", "--scale", "0.5", "2"),
     ("envelope --points 3", "--altitude", "0", "1e308"),
     ("envelope --altitude 0 --points 3", "--gamma-deg", "0", "-90"),
+    (f"{SIMULATE} --pilot hold", "--pilot-bandwidth", "2.5", "9"),
+    (f"{SIMULATE} --pilot crossover", "--pilot-delay", "0.2", "1"),
 ]
 
 
