@@ -52,6 +52,7 @@ def one_period(
         design.altitude_error_limit_m,
         design.airspeed_error_limit_mps,
         design.period_s,
+        design.climb_rate_mps,
     )
     pilot_loop(
         np.array(kernel_row(aircraft), dtype=float),

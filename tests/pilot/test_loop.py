@@ -192,3 +192,20 @@ def test_a_table_of_the_linear_derivatives_is_held_as_the_linear_aircraft(
         atol=1e-9,
     )
     assert np.max(np.abs(table_run.states - linear_run.states)) < 1e-9
+
+
+def test_a_climbing_trim_is_held_on_its_path(gff14: Aircraft) -> None:
+    """From a 3 deg climb the altitude reference rises at V sin(gamma) = 2.093 m/s: after a
+    gust the held aircraft is back on that path, where fixed controls stay 1.7 m off it."""
+    from gffsim.trim import trim
+
+    climb = trim(gff14, 40.0, 100.0, math.radians(3.0))
+    setup = FlightTestSetup(engine=True, actuator=True, gusts=(DiscreteGust("w", 3.0, 5.0, 1.0),))
+    held = simulate(gff14, climb, 40.0, setup=setup, pilot=Pilot())
+    fixed = simulate(gff14, climb, 40.0, setup=setup)
+    assert held.pilot.climb_rate_mps == pytest.approx(40.0 * math.sin(math.radians(3.0)))  # type: ignore[union-attr]
+    path = 100.0 + 40.0 * math.sin(math.radians(3.0)) * held.time_s
+    late = held.time_s >= 35.0
+    assert np.max(np.abs(held.altitude_m[late] - path[late])) < 0.02
+    assert np.max(np.abs(held.airspeed_mps[late] - 40.0)) < 0.01
+    assert np.min(np.abs(fixed.altitude_m[late] - path[late])) > 1.0

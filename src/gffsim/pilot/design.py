@@ -205,6 +205,9 @@ class PilotDesign:
         Larger altitude [m] and airspeed [m/s] errors act as these (the loop's climb and
         acceleration demands are bounded, as TECS bounds them), and do not wind up the
         integrators. Small disturbances never reach them: the design is linear there.
+    climb_rate_mps
+        The trim's climb rate V0 sin(gamma0) [m/s]: the altitude reference is h0 plus it times
+        the time flown, so that a climbing or descending trim is held on its path.
     """
 
     pilot: Pilot
@@ -219,6 +222,7 @@ class PilotDesign:
 
     altitude_error_limit_m: float = 15.0
     airspeed_error_limit_mps: float = 5.0
+    climb_rate_mps: float = 0.0
 
     @property
     def period_s(self) -> float:
@@ -509,4 +513,5 @@ def design_pilot(
         ),
         closed_loop=closed,
         targets=tuple(targets),
+        climb_rate_mps=float(trim.airspeed_mps * math.sin(trim.gamma_rad)),
     )

@@ -79,8 +79,8 @@ def pilot_loop(
         The design's gains, shape ``(2, m)`` each.
     references
         The design's references (:attr:`~gffsim.pilot.PilotDesign.references`), then the
-        altitude [m] and airspeed [m/s] error limits and the sample period [s], shape
-        ``(11,)``.
+        altitude [m] and airspeed [m/s] error limits, the sample period [s] and the trim's
+        climb rate [m/s] (the altitude reference rises at it), shape ``(12,)``.
     delay
         The delay line's length in samples.
     work
@@ -127,7 +127,7 @@ def pilot_loop(
                 # airspeed and altitude errors beyond their limits count as at the limits
                 # (TECS's climb-rate and speed-rate limits), and do not wind the integrators
                 speed_error = z[0] - references[1]
-                height_error = z[4] - references[2]
+                height_error = z[4] - (references[2] + references[11] * grid[k])
                 work[0] = min(max(speed_error, -references[9]), references[9])
                 work[1] = z[1] - references[5]
                 work[2] = z[2] - references[0]
@@ -282,6 +282,7 @@ def fly_piloted(
                 design.altitude_error_limit_m,
                 design.airspeed_error_limit_mps,
                 design.period_s,
+                design.climb_rate_mps,
             ),
             dtype=float,
         ),
