@@ -132,6 +132,9 @@ def test_the_stick_maps_onto_the_elevator_limits(
         fdm["fcs/elevator-cmd-rad"] = increment
         fdm.run()
         assert fdm["fcs/gffsim/elevator-command-rad"] == pytest.approx(expected, abs=1e-15)
+        position = fdm["fcs/elevator-pos-rad"]  # FlightGear's display: over the limit, +-1
+        limit = 0.2 if position >= 0 else math.radians(20.0)
+        assert fdm["fcs/elevator-pos-norm"] == pytest.approx(position / limit, abs=1e-15)
 
 
 def _jsbsim_history(fdm: Any, prop: str, frames: int) -> np.ndarray:

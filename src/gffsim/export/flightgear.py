@@ -5,7 +5,7 @@ says which flight-dynamics model flies it (``<flight-model>jsb</flight-model>`` 
 ``<aero>``, the JSBSim file ``<name>.xml`` beside it). FlightGear writes the pilot's controls to
 the JSBSim properties the export reads (``fcs/elevator-cmd-norm``, ``fcs/pitch-trim-cmd-norm``,
 ``fcs/throttle-cmd-norm``, ``fcs/aileron-cmd-norm``, ``fcs/rudder-cmd-norm``). No 3D model is
-written: FlightGear draws its default shape.
+written (add one as ``<sim><model><path>``).
 """
 
 from __future__ import annotations

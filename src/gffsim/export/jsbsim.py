@@ -733,6 +733,20 @@ def _flight_control(aircraft: Aircraft, trim: TrimResult, throttle: float | None
     _sub(position, "input", source)
     _sub(position, "gain", "1")
     _sub(position, "output", "fcs/elevator-pos-rad")
+    normalised = _sub(pitch, "fcs_function", name="fcs/gffsim/elevator-position-norm")
+    _sub(normalised, "description", "the surface over its limit, -1 to +1 (for displays)")
+    normalised.append(
+        _op(
+            "function",
+            _op(
+                "ifthen",
+                _op("ge", _p("fcs/elevator-pos-rad"), _v(0.0)),
+                _op("quotient", _p("fcs/elevator-pos-rad"), _v(high)),
+                _op("quotient", _p("fcs/elevator-pos-rad"), _v(-low)),
+            ),
+        )
+    )
+    _sub(normalised, "output", "fcs/elevator-pos-norm")
 
     engine = _sub(fcs, "channel", name="Throttle")
     moved = _sub(engine, "fcs_function", name="fcs/gffsim/throttle-latch")
