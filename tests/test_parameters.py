@@ -282,3 +282,22 @@ def test_importing_the_module_loads_no_pydantic():
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout) == []
+
+
+def test_acting_leaves_out_the_terms_a_table_replaces(gff14):
+    from gffsim.aircraft import AeroTables
+    from gffsim.parameters import acting
+
+    names = ("CD0", "oswald_efficiency", "CL0", "CL_alpha_per_rad", "Cm0", "Cm_q_per_rad",
+             "Cm_delta_e_per_rad", "mass.mass_kg")  # fmt: skip
+    assert acting(names, gff14) == names
+    alpha = tuple(np.radians([-10.0, 0.0, 10.0, 20.0]))
+    grid = tuple((0.0, 0.0) for _ in alpha)
+    surface = AeroTables(alpha_rad=alpha, elevator_rad=(-0.5, 0.5), pitching_moment_elevator=grid)
+    assert acting(names, gff14.replace(aero_tables=surface)) == (
+        "CD0", "oswald_efficiency", "CL0", "CL_alpha_per_rad", "Cm_q_per_rad", "mass.mass_kg"
+    )  # fmt: skip
+    lift_drag = AeroTables(alpha_rad=alpha, lift=(0.0,) * 4, drag=(0.1,) * 4)
+    assert acting(names, gff14.replace(aero_tables=lift_drag)) == (
+        "Cm0", "Cm_q_per_rad", "Cm_delta_e_per_rad", "mass.mass_kg"
+    )  # fmt: skip

@@ -52,6 +52,7 @@ from gffsim.dynamics.kernel import (
     still_air,
 )
 from gffsim.dynamics.longitudinal import STATE_NAMES
+from gffsim.dynamics.tables import steepest as tables_steepest
 from gffsim.errors import InputError, shown
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
 from gffsim.integrator import (
@@ -665,14 +666,15 @@ def _airframe_step_limit(params: NDArray[np.float64], states: NDArray[np.float64
     The rates are those of the linear model's dimensional derivatives (Etkin & Reid, Dynamics
     of Flight, ch. 7): pitch damping M_q, pitch stiffness sqrt(M_alpha), Z_alpha / V and X_V,
     the same as :func:`gffsim.simulate.simulate` caps its step with. A tabulated coefficient
-    enters with its steepest slope over the table (:func:`_steepest_tables`), the drag table
-    with its largest C_D, so that no part of the table's alpha range is stepped too coarsely.
+    enters with its steepest slope over the table (:func:`gffsim.dynamics.tables.steepest`),
+    the drag table with its largest C_D, so that no part of the table's alpha range is stepped
+    too coarsely.
     """
     p = params.T
     speed = states[:, 0]
     cm_alpha, cl_alpha, cd = np.abs(p[P_CM_ALPHA]), np.abs(p[P_CL_ALPHA]), p[P_CD0]
     if params.shape[1] > P_TABLES and params[0, P_TABLES] > 0:  # the batch shares its tables
-        steepest = _steepest_tables(params[0, P_TABLES:])
+        steepest = tables_steepest(params[0, P_TABLES:])
         cl_alpha = cl_alpha if steepest[0] is None else np.full_like(cl_alpha, steepest[0])
         cd = cd if steepest[1] is None else np.full_like(cd, steepest[1])
         cm_alpha = cm_alpha if steepest[2] is None else np.full_like(cm_alpha, steepest[2])
@@ -688,33 +690,3 @@ def _airframe_step_limit(params: NDArray[np.float64], states: NDArray[np.float64
         )
     fastest = float(np.nanmax(rates))
     return AIRFRAME_STEP_TIME_CONSTANTS / fastest if fastest > 0 else math.inf
-
-
-_TABLE_SAMPLES_PER_INTERVAL = 8  # alphas per knot interval where the table slopes are sampled
-
-
-def _steepest_tables(block: NDArray[np.float64]) -> tuple[float | None, float | None, float | None]:
-    """max |dC_L/dalpha|, max |C_D| and max |dC_m/dalpha| of a table block (None: not tabulated).
-
-    The slopes are central differences of :data:`gffsim.aero.SLOPE_STEP_RAD` of the kernel's
-    own interpolants (:func:`gffsim.dynamics.tables.tabulated`), at the knots and
-    :data:`_TABLE_SAMPLES_PER_INTERVAL` points between each pair; C_m(alpha, delta_e) at every
-    elevator knot.
-    """
-    from gffsim.aero import SLOPE_STEP_RAD
-    from gffsim.dynamics.tables import HEADER, tabulated
-
-    count, columns = int(block[0]), int(block[1])
-    knots = block[HEADER : HEADER + count]
-    fractions = np.arange(_TABLE_SAMPLES_PER_INTERVAL) / _TABLE_SAMPLES_PER_INTERVAL
-    between = knots[:-1, None] + np.diff(knots)[:, None] * fractions[None, :]
-    fine = np.append(between.ravel(), knots[-1])
-    elevator = block[HEADER + 7 * count : HEADER + 7 * count + columns] if columns else [0.0]
-    alpha = fine[:, None]
-    e = np.asarray(elevator, dtype=float)[None, :]
-    h = SLOPE_STEP_RAD
-    up, down, here = (tabulated(block, alpha + s, e) for s in (h, -h, 0.0))
-    lift = float(np.max(np.abs(up[1] - down[1]))) / (2 * h) if up[0] else None
-    drag = float(np.max(np.abs(here[3]))) if here[2] else None
-    moment = float(np.max(np.abs(up[5] - down[5]))) / (2 * h) if up[4] else None
-    return lift, drag, moment

@@ -82,6 +82,8 @@ def _number(text: str) -> float | None:
 
 
 def _summary(fit: AircraftIdentification, files: dict[str, str]) -> dict[str, Any]:
+    from gffsim.parameters import acting
+
     result, model = fit.result, fit.model
     parameters = {}
     for name, e in result.parameters.items():
@@ -101,18 +103,24 @@ def _summary(fit: AircraftIdentification, files: dict[str, str]) -> dict[str, An
         "aircraft": model.aircraft.name,
         "held_fixed": [
             n
-            for n in (
-                "CD0",
-                "oswald_efficiency",
-                "CL0",
-                "CL_alpha_per_rad",
-                "Cm0",
-                "Cm_alpha_per_rad",
-                "Cm_q_per_rad",
-                "Cm_delta_e_per_rad",
+            for n in acting(
+                (
+                    "CD0",
+                    "oswald_efficiency",
+                    "CL0",
+                    "CL_alpha_per_rad",
+                    "Cm0",
+                    "Cm_alpha_per_rad",
+                    "Cm_q_per_rad",
+                    "Cm_delta_e_per_rad",
+                ),
+                model.aircraft,
             )
             if n not in result.names
         ],
+        "tables_held": list(
+            () if model.aircraft.aero_tables is None else model.aircraft.aero_tables.axes
+        ),
         "outputs": list(model.output_names),
         "fit_error": result.fit_error,
         "correlation": {
@@ -153,6 +161,8 @@ def _echo(summary: dict[str, Any]) -> None:
         )
     click.echo("  (std error corrected for colored residuals; Cramer-Rao for white residuals)")
     click.echo(f"  held fixed: {', '.join(summary['held_fixed']) or 'none'}")
+    if summary["tables_held"]:
+        click.echo(f"  tables held (flown as given): {', '.join(summary['tables_held'])}")
     click.echo(
         "  fit error (rms residual): "
         + ", ".join(f"{k} {v:.3g}" for k, v in summary["fit_error"].items())

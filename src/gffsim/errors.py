@@ -76,7 +76,9 @@ class TrimError(NoSolutionError):
     reason
         A short machine-readable tag: ``"alpha_above_range"``, ``"alpha_below_range"``,
         ``"thrust_above_max"``, ``"thrust_below_idle"``, ``"elevator_above_max"``,
-        ``"elevator_below_min"``, ``"mach_above_model"`` or ``"not_converged"``.
+        ``"elevator_below_min"``, ``"mach_above_model"``, ``"lift_above_max"`` (more lift than
+        the lift table's C_L,max: ``value`` is the C_L needed, ``limit`` C_L,max) or
+        ``"not_converged"``.
     value
         The value the trim would need, in SI units and radians (NaN when there is none).
     limit

@@ -41,7 +41,7 @@ from gffsim.errors import InputError, shown
 if TYPE_CHECKING:  # annotation only: tomlfiles needs pydantic
     from gffsim.tomlfiles import Range
 
-__all__ = ["MAX_BATCH", "PARAMETER_FIELDS", "Parameter", "ParameterSet"]
+__all__ = ["MAX_BATCH", "PARAMETER_FIELDS", "Parameter", "ParameterSet", "acting"]
 
 # model-file field -> the Aircraft field that holds it (an AeroDerivatives name for aero);
 # the tables whose fields are the aircraft's own numbers (engine, servo and sensors are not)
@@ -476,3 +476,25 @@ class ParameterSet:
         if np.ndim(base.mass_kg) != 0:
             raise InputError("the base must be a single aircraft, not a batch")
         self.check_tables(base)
+
+
+def acting(names: Sequence[str], aircraft: Aircraft) -> tuple[str, ...]:
+    """The parameters of ``names`` whose terms act on this aircraft: those no table replaces.
+
+    Parameters
+    ----------
+    names
+        Parameter names (model-file fields, as :class:`ParameterSet` takes).
+    aircraft
+        The aircraft; with no tables every name acts.
+
+    Returns
+    -------
+    tuple of str
+        ``names`` in order, without those :meth:`ParameterSet.check_tables` refuses.
+    """
+    tables = getattr(aircraft, "aero_tables", None)
+    if tables is None:
+        return tuple(names)
+    replaced = {a for axis in tables.axes for a in _REPLACED_BY_TABLE[axis][1]}
+    return tuple(n for n in names if _lookup(n).attribute not in replaced)

@@ -259,3 +259,27 @@ def test_prediction_uses_the_sensor_rates(gff: tuple) -> None:
     assert np.all(default.std_error > 0)
     with pytest.raises(InputError, match="no sensor"):
         design.predicted_standard_errors(aircraft, start, elevator, 4.0, outputs=("gamma_rad",))
+
+
+def test_the_default_design_leaves_out_what_the_tables_replace() -> None:
+    # a C_L table (here the straight line of the file's own derivatives) replaces CL0 and
+    # CL_alpha: the default prediction is of the five that still act, with the same numbers
+    from gffsim.aircraft import AeroTables
+
+    aircraft = load_aircraft("gff14")
+    d = aircraft.aero
+    alpha = np.radians(np.arange(-10.0, 31.0, 2.0))
+    tabulated = aircraft.replace(
+        aero_tables=AeroTables(
+            alpha_rad=tuple(alpha), lift=tuple(d.cl0 + d.cl_alpha_per_rad * alpha)
+        ),
+        alpha_min_rad=aircraft.alpha_min_rad,
+        alpha_max_rad=aircraft.alpha_max_rad,
+    )
+    start = trim(aircraft, 40.0, 100.0)
+    elevator = design.square_wave_input("3211", math.radians(0.5), 3.0)
+    got = design.predicted_standard_errors(tabulated, start, elevator, 4.0)
+    names = [n for n in design.DEFAULT_PARAMETERS if n not in ("CL0", "CL_alpha_per_rad")]
+    assert list(got.parameter_names) == names
+    want = design.predicted_standard_errors(aircraft, start, elevator, 4.0, parameters=names)
+    np.testing.assert_allclose(got.std_error, want.std_error, rtol=1e-9)

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 if TYPE_CHECKING:
     from gffsim.aircraft.model import AeroTables
 
-__all__ = ["HEADER", "hermite", "pack", "pchip_slopes", "tabulated", "tabulated_one"]
+__all__ = ["HEADER", "hermite", "pack", "pchip_slopes", "steepest", "tabulated", "tabulated_one"]
 
 HEADER = 6
 """Entries before the knots: K, J and the four flags."""
@@ -263,3 +263,45 @@ def tabulated_one(block: Any, alpha_rad: float, elevator_rad: float) -> Any:
         cm = low + (elevator_rad - e0) / (e1 - e0) * (high - low)
         moment_flag = 2.0
     return block[_LIFT], cl, block[_DRAG], cd, moment_flag, cm
+
+
+_TABLE_SAMPLES_PER_INTERVAL = 8  # alphas per knot interval where the table slopes are sampled
+
+
+def steepest(block: NDArray[np.float64]) -> tuple[float | None, float | None, float | None]:
+    """max |dC_L/dalpha|, max |C_D| and max |dC_m/dalpha| of a table block (None: not tabulated).
+
+    The integrators cap their fixed step with these (the fastest airframe time constant).
+
+    The slopes are central differences of :data:`gffsim.aero.SLOPE_STEP_RAD` of the kernel's
+    own interpolants (:func:`gffsim.dynamics.tables.tabulated`), at the knots and
+    :data:`_TABLE_SAMPLES_PER_INTERVAL` points between each pair; C_m(alpha, delta_e) at every
+    elevator knot.
+
+    Parameters
+    ----------
+    block
+        A block of :func:`pack` with K > 0.
+
+    Returns
+    -------
+    tuple
+        The steepest lift slope [1/rad], the largest drag coefficient [-] and the steepest moment
+        slope [1/rad]; None for a coefficient that is not tabulated.
+    """
+    from gffsim.aero import SLOPE_STEP_RAD
+
+    count, columns = int(block[0]), int(block[1])
+    knots = block[HEADER : HEADER + count]
+    fractions = np.arange(_TABLE_SAMPLES_PER_INTERVAL) / _TABLE_SAMPLES_PER_INTERVAL
+    between = knots[:-1, None] + np.diff(knots)[:, None] * fractions[None, :]
+    fine = np.append(between.ravel(), knots[-1])
+    elevator = block[HEADER + 7 * count : HEADER + 7 * count + columns] if columns else [0.0]
+    alpha = fine[:, None]
+    e = np.asarray(elevator, dtype=float)[None, :]
+    h = SLOPE_STEP_RAD
+    up, down, here = (tabulated(block, alpha + s, e) for s in (h, -h, 0.0))
+    lift = float(np.max(np.abs(up[1] - down[1]))) / (2 * h) if up[0] else None
+    drag = float(np.max(np.abs(here[3]))) if here[2] else None
+    moment = float(np.max(np.abs(up[5] - down[5]))) / (2 * h) if up[4] else None
+    return lift, drag, moment

@@ -777,7 +777,7 @@ def predicted_standard_errors(
     elevator: Sampled | PiecewiseConstant,
     duration_s: float,
     *,
-    parameters: Sequence[str] = DEFAULT_PARAMETERS,
+    parameters: Sequence[str] | None = None,
     outputs: Sequence[str] = DEFAULT_OUTPUTS,
     noise_std: ArrayLike | None = None,
     rates_hz: ArrayLike | None = None,
@@ -796,7 +796,8 @@ def predicted_standard_errors(
     duration_s
         The record length [s].
     parameters
-        Model-file names of the parameters estimated (default the seven aerodynamic ones).
+        Model-file names of the parameters estimated (default: those of
+        :data:`DEFAULT_PARAMETERS` that no table of the aircraft replaces).
     outputs
         The measured outputs (names of :data:`gffsim.batch.OUTPUT_NAMES` with a sensor).
     noise_std
@@ -818,8 +819,11 @@ def predicted_standard_errors(
     NoSolutionError
         If the flight stops early or the design cannot identify the parameters.
     """
-    from gffsim.parameters import ParameterSet
+    from gffsim.parameters import ParameterSet, acting
     from gffsim.sensitivity import output_sensitivities
+
+    if parameters is None:
+        parameters = acting(DEFAULT_PARAMETERS, aircraft)
 
     outputs = tuple(outputs)
     default_noise, default_rates = _sensor_figures(aircraft, outputs)

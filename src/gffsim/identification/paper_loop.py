@@ -23,7 +23,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from gffsim.aircraft.model import Aircraft
-from gffsim.errors import InputError
 
 if TYPE_CHECKING:
     from gffsim.identification.aircraft_model import AircraftIdentification
@@ -186,16 +185,9 @@ _COUNT_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}
 def _estimable(aircraft: Aircraft) -> list[str]:
     """:data:`LOOP_ESTIMATE` without the coefficients the aircraft's tables replace (held with
     the tables, as wind-tunnel values)."""
-    from gffsim.parameters import ParameterSet
+    from gffsim.parameters import acting
 
-    names = []
-    for name in LOOP_ESTIMATE:
-        try:
-            ParameterSet([name]).check_tables(aircraft)
-        except InputError:
-            continue
-        names.append(name)
-    return names
+    return list(acting(LOOP_ESTIMATE, aircraft))
 
 
 def _held_text(aircraft: Aircraft) -> str:
