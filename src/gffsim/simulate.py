@@ -670,7 +670,7 @@ def simulate(
     pilot_times = np.empty(0)
     if pilot is not None and trim_result is not None:
         design = _pilot_design(aircraft, trim_result, pilot, parts)
-        pilot_times = np.arange(0.0, duration_s, design.period_s)
+        pilot_times = _pilot_times(design, duration_s)
     switch_times = _switch_times(
         elevator_signal.breakpoints_s,
         power_signal.breakpoints_s,
@@ -1123,6 +1123,14 @@ def _pilot_design(
     return pilot
 
 
+def _pilot_times(design: PilotDesign, duration_s: float) -> NDArray[np.float64]:
+    """The pilot's sample times k / rate [s] before the end of the run (correctly rounded, so
+    that a sample and a manoeuvre's switch at the same time are one grid point)."""
+    rate = design.pilot.rate_hz
+    count = math.ceil(duration_s * rate * (1 - 1e-12))
+    return np.arange(count) / rate
+
+
 def _hands_off(
     signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
     pilot_times: NDArray[np.float64],
@@ -1165,7 +1173,7 @@ def _integrate_piloted(
         times = np.empty(2 * steps + 1)
         times[0::2], times[1::2] = grid_s, 0.5 * (grid_s[:-1] + grid_s[1:])
         gusts = np.column_stack(wind(times))
-    pilot_times = np.arange(0.0, duration_s, design.period_s)
+    pilot_times = _pilot_times(design, duration_s)
     sample_step = np.searchsorted(grid_s, pilot_times - 1e-9 * design.period_s)
     if not np.allclose(grid_s[sample_step], pilot_times, rtol=0, atol=1e-9 * design.period_s):
         raise RuntimeError("the pilot's samples are not on the step grid")
