@@ -961,7 +961,7 @@ def aircraft_xml(
     propulsion = _sub(root, "propulsion")
     engine = _sub(propulsion, "engine", file=f"{name}_engine")
     thruster = _sub(engine, "thruster", file="direct")
-    _location(thruster, None, 0.0, 0.0, -float(aircraft.thrust_offset_z_m))
+    _location(thruster, None, 0.0, 0.0, 0.0 - float(aircraft.thrust_offset_z_m))  # z up, Z_E down
     orient = _sub(thruster, "orient", unit="DEG")
     for axis in ("roll", "pitch", "yaw"):
         _sub(orient, axis, "0")
