@@ -9,6 +9,9 @@ with ``simulate`` at rtol 1e-12 to 1.25e-7 rad, and to 7e-9 rad after 5 s (the s
 0.068 rad); a 1 % change of C_mq, I_yy or the Oswald efficiency in JSBSim's copy moves alpha
 by 5e-5 to 3e-4 rad.
 
+The product a user flies, ``gffsim export jsbsim`` (with its servo, spool, tables and JSBSim's
+Earth), is checked against gffsim in tests/export/test_jsbsim_crosscheck.py.
+
 Skipped when jsbsim is not installed (``pip install 'gffsim[jsbsim]'``).
 """
 
