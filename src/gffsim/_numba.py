@@ -67,6 +67,7 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "_stop_share", False),
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
+    ("gffsim.pilot.loop", "pilot_command", False),
     ("gffsim.pilot.loop", "pilot_loop", False),
 )
 
