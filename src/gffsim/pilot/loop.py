@@ -32,10 +32,110 @@ from gffsim.dynamics.kernel import (
     rk4_step,
 )
 
-__all__ = ["fly_piloted", "pilot_loop"]
+__all__ = ["fly_piloted", "pilot_command", "pilot_loop"]
 
 _STATES = VEHICLE_STATES
 _LIMITS = 5
+
+
+def pilot_command(
+    z: Any,
+    time_s: float,
+    p: Any,
+    base: Any,
+    frozen: Any,
+    crossover: bool,
+    gains: Any,
+    outer: Any,
+    references: Any,
+    delay: int,
+    vehicle: Any,
+    work: Any,
+    held_e: float,
+    held_p: float,
+) -> Any:
+    """The pilot's commands at one sample, and its memory updated (compiled by numba).
+
+    Parameters
+    ----------
+    z
+        Vehicle state at the sample (nine entries).
+    time_s
+        Time of the sample [s] (the altitude reference rises with it on a climbing trim).
+    p
+        Kernel parameters of the aircraft (its elevator and thrust limits).
+    base
+        Trim elevator [rad] and power (throttle, or thrust [N]).
+    frozen
+        Nonzero while hands-off: the commands and the memory are held.
+    crossover, gains, outer, references, delay, vehicle
+        As for :func:`pilot_loop`.
+    work
+        The loop state (:func:`pilot_loop`), updated in place.
+    held_e, held_p
+        The commands of the previous sample: elevator [rad] and power increments.
+
+    Returns
+    -------
+    tuple
+        The elevator [rad] and power increments over ``base``, within the elevator limits
+        (and, without an engine, within idle to maximum thrust).
+    """
+    m = work.shape[0]
+    servo, engine = vehicle[0], vehicle[1]
+    plant = 5 + servo + engine
+    if frozen != 0:  # hands-off: the commands held, the memory too; the line holds the hand
+        for j in range(plant + 2, m):
+            work[j] = held_e
+        return held_e, held_p
+    # the loop state: deviations from the trim, then the pilot's memory; airspeed and altitude
+    # errors beyond their limits count as at the limits (TECS's climb-rate and speed-rate
+    # limits), and do not wind the integrators
+    speed_error = z[0] - references[1]
+    height_error = z[4] - (references[2] + references[11] * time_s)
+    work[0] = min(max(speed_error, -references[9]), references[9])
+    work[1] = z[1] - references[5]
+    work[2] = z[2] - references[0]
+    work[3] = z[3]
+    work[4] = min(max(height_error, -references[8]), references[8])
+    column = 5
+    if servo:
+        work[column] = z[6] - references[6]
+        column += 1
+    if engine:
+        work[column] = z[7] - references[7]
+    u_e = 0.0
+    u_p = 0.0
+    if not crossover:
+        for j in range(m):
+            u_e -= gains[0, j] * work[j]
+            u_p -= gains[1, j] * work[j]
+    else:
+        target = 0.0
+        for j in range(m):
+            target -= outer[0, j] * work[j]
+            u_p -= outer[1, j] * work[j]
+        output = gains[0, 0] * (target - work[2]) + gains[0, 1] * work[3]
+        if delay > 0:
+            tail = plant + 2 + delay - 1
+            u_e = work[tail]
+            for j in range(tail, plant + 2, -1):
+                work[j] = work[j - 1]
+            work[plant + 2] = output
+        else:
+            u_e = output
+    period = references[10]
+    if work[4] == height_error:  # I_h, after the commands used it
+        work[plant] += period * work[4]
+    if work[0] == speed_error:  # I_V
+        work[plant + 1] += period * work[0]
+    low_p = -math.inf
+    high_p = math.inf
+    if not engine:  # thrust itself: between idle and maximum
+        low_p = p[P_THRUST_IDLE] - base[1]
+        high_p = p[P_THRUST_MAX] - base[1]
+    elevator = min(max(u_e, p[P_ELEVATOR_MIN] - base[0]), p[P_ELEVATOR_MAX] - base[0])
+    return elevator, min(max(u_p, low_p), high_p)
 
 
 def pilot_loop(
@@ -99,10 +199,6 @@ def pilot_loop(
         ``(steps, fired)`` as :func:`gffsim.integrator.path_loop` returns.
     """
     n = grid.shape[0] - 1
-    m = work.shape[0]
-    servo, engine = vehicle[0], vehicle[1]
-    plant = 5 + servo + engine
-    period = references[10]
     z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], z0[6], z0[7], z0[8])
     for j in range(_STATES):
         states[0, j] = z0[j]
@@ -113,62 +209,24 @@ def pilot_loop(
     samples = sample_step.shape[0]
     pilot_e = 0.0
     pilot_p = 0.0
-    low_e = p[P_ELEVATOR_MIN] - base[0]
-    high_e = p[P_ELEVATOR_MAX] - base[0]
-    low_p = -math.inf
-    high_p = math.inf
-    if not engine:  # thrust itself: between idle and maximum
-        low_p = p[P_THRUST_IDLE] - base[1]
-        high_p = p[P_THRUST_MAX] - base[1]
     for k in range(n):
         if sample < samples and sample_step[sample] == k:
-            if frozen[sample] == 0:
-                # the loop state: deviations from the trim, then the pilot's memory
-                # airspeed and altitude errors beyond their limits count as at the limits
-                # (TECS's climb-rate and speed-rate limits), and do not wind the integrators
-                speed_error = z[0] - references[1]
-                height_error = z[4] - (references[2] + references[11] * grid[k])
-                work[0] = min(max(speed_error, -references[9]), references[9])
-                work[1] = z[1] - references[5]
-                work[2] = z[2] - references[0]
-                work[3] = z[3]
-                work[4] = min(max(height_error, -references[8]), references[8])
-                column = 5
-                if servo:
-                    work[column] = z[6] - references[6]
-                    column += 1
-                if engine:
-                    work[column] = z[7] - references[7]
-                if not crossover:
-                    u_e = 0.0
-                    u_p = 0.0
-                    for j in range(m):
-                        u_e -= gains[0, j] * work[j]
-                        u_p -= gains[1, j] * work[j]
-                else:
-                    target = 0.0
-                    u_p = 0.0
-                    for j in range(m):
-                        target -= outer[0, j] * work[j]
-                        u_p -= outer[1, j] * work[j]
-                    output = gains[0, 0] * (target - work[2]) + gains[0, 1] * work[3]
-                    if delay > 0:
-                        tail = plant + 2 + delay - 1
-                        u_e = work[tail]
-                        for j in range(tail, plant + 2, -1):
-                            work[j] = work[j - 1]
-                        work[plant + 2] = output
-                    else:
-                        u_e = output
-                if work[4] == height_error:  # I_h, after the commands used it
-                    work[plant] += period * work[4]
-                if work[0] == speed_error:  # I_V
-                    work[plant + 1] += period * work[0]
-                pilot_e = min(max(u_e, low_e), high_e)
-                pilot_p = min(max(u_p, low_p), high_p)
-            else:  # hands-off: the commands held, the memory too; the line holds the hand
-                for j in range(plant + 2, m):
-                    work[j] = pilot_e
+            pilot_e, pilot_p = pilot_command(
+                z,
+                grid[k],
+                p,
+                base,
+                frozen[sample],
+                crossover,
+                gains,
+                outer,
+                references,
+                delay,
+                vehicle,
+                work,
+                pilot_e,
+                pilot_p,
+            )
             pilot_out[sample, 0] = pilot_e
             pilot_out[sample, 1] = pilot_p
             sample += 1
