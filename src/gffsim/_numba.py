@@ -69,6 +69,7 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "batch_loop", True),
     ("gffsim.pilot.loop", "pilot_command", False),
     ("gffsim.pilot.loop", "pilot_loop", False),
+    ("gffsim.pilot.loop", "pilot_batch_loop", True),
 )
 
 # functions whose NumPy form is not numba's: the compiled copy is made from this twin instead;
