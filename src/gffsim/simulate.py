@@ -670,7 +670,7 @@ def simulate(
     pilot_times = np.empty(0)
     if pilot is not None and trim_result is not None:
         design = _pilot_design(aircraft, trim_result, pilot, parts)
-        pilot_times = _pilot_times(design, duration_s)
+        pilot_times = design.sample_times(duration_s)
     switch_times = _switch_times(
         elevator_signal.breakpoints_s,
         power_signal.breakpoints_s,
@@ -1123,28 +1123,6 @@ def _pilot_design(
     return pilot
 
 
-def _pilot_times(design: PilotDesign, duration_s: float) -> NDArray[np.float64]:
-    """The pilot's sample times k / rate [s] before the end of the run (correctly rounded, so
-    that a sample and a manoeuvre's switch at the same time are one grid point)."""
-    rate = design.pilot.rate_hz
-    count = math.ceil(duration_s * rate * (1 - 1e-12))
-    return np.arange(count) / rate
-
-
-def _hands_off(
-    signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
-    pilot_times: NDArray[np.float64],
-    hands_off_s: float,
-) -> NDArray[np.int64]:
-    """1 at the pilot's samples in the manoeuvre's window: from its first switch to
-    ``hands_off_s`` after its last."""
-    switches = [float(t) for signal in signals if not signal.is_zero for t in signal.breakpoints_s]
-    if not switches:
-        return np.zeros(pilot_times.size, dtype=np.int64)
-    start, end = min(switches), max(switches) + hands_off_s
-    return ((pilot_times >= start) & (pilot_times < end)).astype(np.int64)
-
-
 def _integrate_piloted(
     aircraft: Aircraft,
     design: PilotDesign,
@@ -1162,7 +1140,7 @@ def _integrate_piloted(
     fly_piloted`); also returns the pilot's increments at its samples ``(J, 2)``."""
     from gffsim import _numba
     from gffsim.integrator import stage_commands
-    from gffsim.pilot.loop import fly_piloted
+    from gffsim.pilot.loop import fly_piloted, hands_off_samples
 
     steps = grid_s.size - 1
     commands = np.empty((steps, 3, 2))
@@ -1173,11 +1151,11 @@ def _integrate_piloted(
         times = np.empty(2 * steps + 1)
         times[0::2], times[1::2] = grid_s, 0.5 * (grid_s[:-1] + grid_s[1:])
         gusts = np.column_stack(wind(times))
-    pilot_times = _pilot_times(design, duration_s)
+    pilot_times = design.sample_times(duration_s)
     sample_step = np.searchsorted(grid_s, pilot_times - 1e-9 * design.period_s)
     if not np.allclose(grid_s[sample_step], pilot_times, rtol=0, atol=1e-9 * design.period_s):
         raise RuntimeError("the pilot's samples are not on the step grid")
-    frozen = _hands_off(signals, pilot_times, design.pilot.hands_off_s)
+    frozen = hands_off_samples(signals, pilot_times, design.pilot.hands_off_s)
     x0, elevator0, thrust0 = start
     vehicle = (design.servo, design.engine, burn_fuel)
     states, stages, flown, fired, pilot_out = fly_piloted(

@@ -229,6 +229,23 @@ class PilotDesign:
         """The sample period T [s]."""
         return 1.0 / self.pilot.rate_hz
 
+    def sample_times(self, duration_s: float) -> NDArray[np.float64]:
+        """The pilot's sample times k / rate before the end of a run [s] (correctly rounded:
+        a sample and a manoeuvre's switch at the same time are one grid point).
+
+        Parameters
+        ----------
+        duration_s
+            Length of the run [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            The times, from 0.
+        """
+        rate = self.pilot.rate_hz
+        return np.arange(math.ceil(duration_s * rate * (1 - 1e-12))) / rate
+
     @property
     def plant_states(self) -> int:
         """How many of the loop's states are the aircraft's."""

@@ -15,27 +15,44 @@ where it is.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from gffsim.dynamics.kernel import (
+    OUTPUT_NAMES,
     P_ELEVATOR_MAX,
     P_ELEVATOR_MIN,
+    P_MASS,
     P_THRUST_IDLE,
     P_THRUST_MAX,
     VEHICLE_STATES,
     flow,
     limit_margins,
     local_density,
+    observe_from_loads,
     rk4_step,
+    rk4_step_from,
+    vehicle_rates_loads,
 )
+from gffsim.integrator import DIVERGED, _along, _between3, _extremes, _stop_share
 
-__all__ = ["fly_piloted", "pilot_command", "pilot_loop"]
+__all__ = [
+    "fly_piloted",
+    "hands_off_samples",
+    "loop_references",
+    "pilot_batch_loop",
+    "pilot_command",
+    "pilot_loop",
+]
+
+prange = range  # numba.prange in the compiled copy (gffsim._numba)
 
 _STATES = VEHICLE_STATES
 _LIMITS = 5
+_OUTPUTS = len(OUTPUT_NAMES)
 
 
 def pilot_command(
@@ -270,6 +287,238 @@ def pilot_loop(
     return n, 0
 
 
+def pilot_batch_loop(
+    params: Any,
+    z0: Any,
+    base: Any,
+    grid: Any,
+    commands: Any,
+    wind: Any,
+    windy: bool,
+    vehicle: Any,
+    ground_m: float,
+    min_airspeed_mps: float,
+    slot: Any,
+    every: int,
+    reductions: Any,
+    final: Any,
+    stop_code: Any,
+    stop_time: Any,
+    histories: Any,
+    sample_step: Any,
+    frozen: Any,
+    crossover: bool,
+    gains: Any,
+    outer: Any,
+    references: Any,
+    delay: int,
+    work: Any,
+) -> None:
+    """Fly N aircraft, each with its own pilot, in parallel over aircraft (compiled by numba).
+
+    :func:`gffsim.integrator.batch_loop` with the pilot of :func:`pilot_loop`: the same steps,
+    stops, streaming reductions and histories; the pilot's commands at each of its samples add
+    to the trim and the manoeuvre.
+
+    Parameters
+    ----------
+    params, z0, base, grid, commands, wind, windy, vehicle, ground_m, min_airspeed_mps
+        As for :func:`gffsim.integrator.batch_loop`.
+    slot, every, reductions, final, stop_code, stop_time, histories
+        As for :func:`gffsim.integrator.batch_loop`.
+    sample_step, frozen, crossover, delay
+        As for :func:`pilot_loop`, shared by all aircraft.
+    gains, outer
+        Each aircraft's gains, shape ``(N, 2, m)``.
+    references
+        Each aircraft's references, shape ``(N, 12)`` (:func:`pilot_loop`).
+    work
+        Each aircraft's loop state, shape ``(N, m)``, zero from a trim.
+    """
+    count = z0.shape[0]
+    n = grid.shape[0] - 1
+    command_sets = commands.shape[0]
+    wind_sets = max(wind.shape[0], 1)
+    servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
+    samples = sample_step.shape[0]
+    for i in prange(count):
+        p = params[i]
+        c = i % command_sets
+        w = i % wind_sets
+        z = (
+            z0[i, 0],
+            z0[i, 1],
+            z0[i, 2],
+            z0[i, 3],
+            z0[i, 4],
+            z0[i, 5],
+            z0[i, 6],
+            z0[i, 7],
+            z0[i, 8],
+        )
+        gust_u = (0.0, 0.0, 0.0)
+        gust_w = (0.0, 0.0, 0.0)
+        if windy:
+            gust_u = (wind[w, 0, 0], 0.0, 0.0)
+            gust_w = (wind[w, 0, 1], 0.0, 0.0)
+        air = flow(z, gust_u[0], gust_w[0], windy)
+        elevator_base, power_base = base[i, 0], base[i, 1]
+        pilot_e = 0.0
+        pilot_p = 0.0
+        sample = 0
+        if samples > 0 and sample_step[0] == 0:
+            pilot_e, pilot_p = pilot_command(
+                z, grid[0], p, base[i], frozen[0], crossover, gains[i], outer[i],
+                references[i], delay, vehicle, work[i], pilot_e, pilot_p,
+            )  # fmt: skip
+            sample = 1
+        density = local_density(z[4])
+        k1, loads = vehicle_rates_loads(
+            z,
+            air,
+            elevator_base + pilot_e + commands[c, 0, 0, 0],
+            power_base + pilot_p + commands[c, 0, 0, 1],
+            density[0],
+            servo,
+            engine,
+            burn,
+            p,
+        )
+        y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
+        high = y
+        low = y
+        row = slot[i]
+        if row >= 0:
+            for j in range(_OUTPUTS):
+                histories[row, 0, j] = y[j]
+        code = 0
+        t_stop = grid[n]
+        for k in range(n):
+            step = grid[k + 1] - grid[k]
+            elevator = (
+                elevator_base + pilot_e + commands[c, k, 0, 0],
+                elevator_base + pilot_e + commands[c, k, 1, 0],
+                elevator_base + pilot_e + commands[c, k, 2, 0],
+            )
+            power = (
+                power_base + pilot_p + commands[c, k, 0, 1],
+                power_base + pilot_p + commands[c, k, 1, 1],
+                power_base + pilot_p + commands[c, k, 2, 1],
+            )
+            if windy:
+                gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
+                gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
+            z_new, s1, s2, s3, s4 = rk4_step_from(
+                z, k1, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
+            )
+            total = 0.0
+            for j in range(_STATES):
+                total += z_new[j]
+            if not math.isfinite(total):
+                code = DIVERGED
+                t_stop = grid[k]
+                break
+            air = flow(z_new, gust_u[2], gust_w[2], windy)
+            margins = limit_margins(z_new, air, ground_m, min_airspeed_mps, burn, p)
+            stages = (s1, s2, s3, s4)
+            gusts = (gust_u[0], gust_u[2], gust_w[0], gust_w[2])
+            share = 1.0
+            for j in range(_LIMITS):
+                if margins[j] <= 0.0:
+                    share_j = _stop_share(
+                        j, z, stages, step, gusts, windy, ground_m, min_airspeed_mps, burn, p
+                    )
+                    if code == 0 or share_j < share:
+                        code = j + 1
+                        share = share_j
+            elevator_end, power_end = elevator[2], power[2]
+            if code != 0:  # the flight ends inside the step: the state there
+                t_stop = grid[k] + share * step
+                z_new = _along(z, s1, s2, s3, s4, step, share)
+                gust_at_stop = _between3(gust_u[0], gust_u[2], share)
+                air = flow(z_new, gust_at_stop, _between3(gust_w[0], gust_w[2], share), windy)
+            elif k + 1 < n:  # the next step's first inputs, after the pilot's sample there
+                if sample < samples and sample_step[sample] == k + 1:
+                    pilot_e, pilot_p = pilot_command(
+                        z_new, grid[k + 1], p, base[i], frozen[sample], crossover, gains[i],
+                        outer[i], references[i], delay, vehicle, work[i], pilot_e, pilot_p,
+                    )  # fmt: skip
+                    sample += 1
+                elevator_end = elevator_base + pilot_e + commands[c, k + 1, 0, 0]
+                power_end = power_base + pilot_p + commands[c, k + 1, 0, 1]
+            z = z_new
+            density = local_density(z[4])
+            k1, loads = vehicle_rates_loads(
+                z, air, elevator_end, power_end, density[0], servo, engine, burn, p
+            )
+            y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
+            high, low = _extremes(high, low, y)
+            if code != 0:
+                break
+            if row >= 0 and (k + 1) % every == 0:
+                for j in range(_OUTPUTS):
+                    histories[row, (k + 1) // every, j] = y[j]
+        for j in range(_OUTPUTS):
+            reductions[i, j] = high[j]
+            reductions[i, _OUTPUTS + j] = low[j]
+        for j in range(_STATES):
+            final[i, j] = z[j]
+        stop_code[i] = code
+        stop_time[i] = t_stop
+
+
+def loop_references(design: Any) -> NDArray[np.float64]:
+    """The ``references`` of :func:`pilot_loop` for a design, shape ``(12,)``.
+
+    Parameters
+    ----------
+    design
+        The :class:`~gffsim.pilot.PilotDesign`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Its references, error limits [m, m/s], sample period [s] and climb rate [m/s].
+    """
+    return np.array(
+        (
+            *design.references,
+            design.altitude_error_limit_m,
+            design.airspeed_error_limit_mps,
+            design.period_s,
+            design.climb_rate_mps,
+        ),
+        dtype=float,
+    )
+
+
+def hands_off_samples(
+    signals: Sequence[Any], sample_times_s: NDArray[np.float64], hands_off_s: float
+) -> NDArray[np.int64]:
+    """1 at the pilot's samples inside the manoeuvre's window, else 0: from the first switch
+    of the manoeuvre's signals to ``hands_off_s`` after the last.
+
+    Parameters
+    ----------
+    signals
+        The manoeuvre's inputs (:mod:`gffsim.inputs`); zero signals do not count.
+    sample_times_s
+        The pilot's sample times [s].
+    hands_off_s
+        How long the pilot stays hands-off after the last switch [s].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``frozen`` of :func:`pilot_loop`, shape ``(J,)``.
+    """
+    switches = [float(t) for s in signals if not s.is_zero for t in s.breakpoints_s]
+    if not switches:
+        return np.zeros(sample_times_s.size, dtype=np.int64)
+    start, end = min(switches), max(switches) + hands_off_s
+    return ((sample_times_s >= start) & (sample_times_s < end)).astype(np.int64)
+
+
 def fly_piloted(
     p: NDArray[np.float64],
     z0: NDArray[np.float64],
@@ -334,16 +583,7 @@ def fly_piloted(
         design.pilot.kind == "crossover",
         np.ascontiguousarray(design.gains, dtype=float),
         np.ascontiguousarray(design.outer, dtype=float),
-        np.array(
-            (
-                *design.references,
-                design.altitude_error_limit_m,
-                design.airspeed_error_limit_mps,
-                design.period_s,
-                design.climb_rate_mps,
-            ),
-            dtype=float,
-        ),
+        loop_references(design),
         int(design.pilot.delay_samples),
         np.zeros(design.gains.shape[1]),
         states,
