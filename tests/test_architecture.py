@@ -62,6 +62,8 @@ CORE = [
     "windtunnel/reduction",
     "windtunnel/report",
     "windtunnel/aerotables",
+    "export/jsbsim",
+    "export/flightgear",
     "flightdata/data",
     "flightdata/resample",
     "flightdata/smoothing",
@@ -88,6 +90,7 @@ CORE_PACKAGES = {
     "gffsim.windtunnel",
     "gffsim.flightdata",
     "gffsim.identification",
+    "gffsim.export",
 }
 # the packages' first-use loader (standard library only), which every package __init__ uses
 PLUMBING = {"gffsim._lazy"}

@@ -46,6 +46,7 @@ COMMANDS = {
     "aircraft",
     "design-input",
     "envelope",
+    "export",
     "identify",
     "log",
     "modes",
