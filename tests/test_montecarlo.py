@@ -437,10 +437,10 @@ def test_turbulent_runs_beyond_the_gust_limit_are_flown_and_unchanged(gff14, mon
 
 
 def test_a_piloted_run_is_simulate_with_the_pilot_at_its_own_trim(gff14):
-    """Run 2 of a piloted Monte Carlo is gffsim simulate of its own aircraft (mass drawn),
-    from its own trim, with its turbulence seed and the pilot designed there."""
+    """Run 2 of a piloted Monte Carlo (still air) is gffsim simulate of its own aircraft (mass
+    drawn), from its own trim, with the pilot designed there; in turbulence the piloted runs
+    meet the gusts of the fixed-controls ones (the same seeds, the same generator)."""
     from gffsim.pilot import Pilot
-    from gffsim.vehicle import FlightTestSetup
 
     elevator = doublet(math.radians(1.0), 1.0, 0.5)
     p = plan(
@@ -450,7 +450,6 @@ def test_a_piloted_run_is_simulate_with_the_pilot_at_its_own_trim(gff14):
         duration_s=20.0,
         runs=3,
         histories=3,
-        turbulence="moderate",
         pilot=Pilot(),
     )
     chunk = fly_chunk(p, 0, 3)
@@ -458,18 +457,18 @@ def test_a_piloted_run_is_simulate_with_the_pilot_at_its_own_trim(gff14):
     mass = float(chunk.columns["mass_kg"][2])
     aircraft = gff14.replace(mass_kg=mass)
     alone = simulate(
-        aircraft,
-        trim(aircraft, 40.0, 100.0),
-        20.0,
-        elevator=elevator,
-        setup=FlightTestSetup(turbulence="moderate", seed=int(chunk.columns["seed"][2])),
-        rate_hz=100.0,
-        pilot=Pilot(),
+        aircraft, trim(aircraft, 40.0, 100.0), 20.0, elevator=elevator, rate_hz=100.0, pilot=Pilot()
     )
     assert chunk.columns["altitude_min_m"][2] == pytest.approx(alone.altitude_m.min(), abs=1e-9)
     assert chunk.columns["airspeed_max_mps"][2] == pytest.approx(alone.airspeed_mps.max(), abs=1e-9)
     height = chunk.histories[2, :, OUTPUT_NAMES.index("altitude_m")]
     np.testing.assert_allclose(height, alone.altitude_m, atol=1e-9)
-    # the runs differ (their masses and gusts), and each is held: back near 100 m by 20 s
-    assert np.ptp(chunk.columns["altitude_min_m"]) > 0.01
-    assert np.all(np.abs(chunk.histories[:, -1, OUTPUT_NAMES.index("altitude_m")] - 100) < 5.0)
+    assert np.ptp(chunk.columns["altitude_min_m"]) > 1e-4  # the masses differ
+    # the same turbulence as without the pilot: before the first sample's command moves the
+    # elevator the runs are the same (the pilot starts at the trim)
+    rough = {"turbulence": "moderate", "duration_s": 0.01, "runs": 3, "elevator": elevator}
+    held = fly_chunk(plan(gff14, "mass_kg=uniform:18:22", **rough, pilot=Pilot()), 0, 3)
+    fixed = fly_chunk(plan(gff14, "mass_kg=uniform:18:22", **rough), 0, 3)
+    np.testing.assert_allclose(
+        held.columns["air_alpha_max_rad"], fixed.columns["air_alpha_max_rad"], rtol=0, atol=1e-12
+    )

@@ -580,8 +580,8 @@ def montecarlo(
     (null).
 
     With --pilot hold (or crossover) each run is flown with the pilot in the loop, designed at
-    the run's own trim (docs/pilot.md): one run after the other through the compiled pilot
-    loop, each as gffsim simulate --seed <its seed> --pilot would fly it.
+    the run's own trim (docs/pilot.md), all in one parallel loop, through the same gusts of
+    their seeds as without the pilot.
 
     Chunks are written as they finish; after an interruption, --resume flies the rest.
     """

@@ -633,10 +633,9 @@ class MonteCarloPlan:
         most 1/50 of its lag (give that step here, so that the bounds count it).
     pilot
         A pilot in the loop (:class:`gffsim.pilot.Pilot`), designed at each run's own trim,
-        or None for fixed controls. Piloted runs are flown one after the other by
-        :func:`gffsim.simulate.simulate` (its compiled pilot loop) with the run's seed as
-        the turbulence seed, sampled every ``step_s``: run i is ``gffsim simulate --seed
-        <its seed> --pilot ...`` of its aircraft.
+        or None for fixed controls. The runs are flown together in the parallel pilot loop
+        (:func:`gffsim.pilot.batch.fly_batch_piloted`), through the same gusts of their seeds
+        as without the pilot.
     """
 
     aircraft: Aircraft
@@ -941,98 +940,53 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
     )
 
 
-@dataclass(frozen=True)
-class _PilotedBatch:
-    """What fly_chunk reads of a batch (the names of :class:`gffsim.batch.BatchResult`)."""
-
-    reductions: dict[str, NDArray[np.float64]]
-    stop_reason: NDArray[np.str_]
-    stop_time_s: NDArray[np.float64]
-    history_index: NDArray[np.int64]
-    history_time_s: NDArray[np.float64]
-    histories: NDArray[np.float64]
-
-
 def _piloted_batch(
     plan: MonteCarloPlan, condition: dict[str, NDArray[np.float64]], flown: NDArray[np.intp]
 ) -> Any:
-    """A stand-in for simulate_batch that flies each run with the plan's pilot: simulate at
-    the run's own trim (condition), sampled every step, reduced as the batch reduces."""
+    """simulate_batch with the plan's pilot: each run's pilot designed at its own trim
+    (condition), all flown in one parallel loop (:func:`gffsim.pilot.batch.fly_batch_piloted`)
+    through the gusts of their seeds, as the fixed-controls batch meets them."""
 
     def fly(
         aircraft: Aircraft, states: NDArray[np.float64], duration_s: float, **given: Any
     ) -> Any:
         from gffsim.batch import _row
-        from gffsim.dynamics.longitudinal import observations
-        from gffsim.simulate import simulate
+        from gffsim.dynamics.kernel import kernel_parameters
+        from gffsim.pilot import design_pilot
+        from gffsim.pilot.batch import fly_batch_piloted
         from gffsim.trim import trim
-        from gffsim.vehicle import FlightTestSetup
 
-        seeds = given["seeds"]
-        keep = list(given["histories"])
-        every = int(given["history_every"])
         count = states.shape[0]
-        reductions = {f"{y}_{w}": np.zeros(count) for y in OUTPUT_NAMES for w in ("max", "min")}
-        reasons = np.empty(count, dtype=object)
-        stop_time = np.zeros(count)
-        histories: list[NDArray[np.float64]] = []
-        times: NDArray[np.float64] = np.zeros(0)
+        designs = []
         for j in range(count):
-            i = int(flown[j])
             one = _row(aircraft, j)
+            i = int(flown[j])
             trimmed = trim(
                 one,
                 float(condition["airspeed_mps"][i]),
                 float(condition["altitude_m"][i]),
                 float(condition["gamma_rad"][i]),
             )
-            setup = FlightTestSetup(
-                engine=plan.engine,
-                actuator=plan.actuator,
-                burn_fuel=plan.burn_fuel,
-                turbulence=plan.turbulence,
-                seed=int(seeds[j]) if seeds is not None else None,
-                turbulence_ramp_s=plan.turbulence_ramp_s,
+            designs.append(
+                design_pilot(one, trimmed, plan.pilot, engine=plan.engine, servo=plan.actuator)
             )
-            run = simulate(
-                one,
-                trimmed,
-                duration_s,
-                elevator=plan.elevator,
-                throttle_increment=plan.throttle,
-                setup=setup,
-                rate_hz=1.0 / plan.step_s,
-                pilot=plan.pilot,
-            )
-            y = observations(
-                run.states,
-                run.inputs,
-                one,
-                gust_u_mps=run.extra.get("gust_u_mps"),
-                gust_w_mps=run.extra.get("gust_w_mps"),
-                mass_kg=run.extra.get("mass_kg"),
-            )
-            for name in OUTPUT_NAMES:
-                reductions[f"{name}_max"][j] = np.max(y[name])
-                reductions[f"{name}_min"][j] = np.min(y[name])
-            reasons[j] = run.stop_reason
-            stop_time[j] = run.stop_time_s
-            if j in keep:
-                full = np.arange(0, math.floor(duration_s / plan.step_s + 1e-9) + 1, every)
-                times = np.asarray(full * plan.step_s, dtype=float)
-                table = np.full((full.size, len(OUTPUT_NAMES)), np.nan)
-                flown_rows = full[full < run.time_s.size]
-                table[: flown_rows.size] = np.column_stack(
-                    [y[name][flown_rows] for name in OUTPUT_NAMES]
-                )
-                histories.append(table)
-        return _PilotedBatch(
-            reductions=reductions,
-            stop_reason=reasons.astype(str),
-            stop_time_s=stop_time,
-            history_index=np.asarray(keep, dtype=np.int64),
-            history_time_s=times,
-            histories=np.stack(histories) if histories else np.zeros((0, 0, len(OUTPUT_NAMES))),
+        params = kernel_parameters(aircraft)
+        params = np.ascontiguousarray(np.broadcast_to(params, (count, params.shape[1])))
+        return fly_batch_piloted(
+            params,
+            states,
+            np.asarray(given["base_inputs"], dtype=float),
+            duration_s,
+            designs,
+            elevator=plan.elevator,
+            throttle=plan.throttle,
+            vehicle=(plan.actuator, plan.engine, plan.burn_fuel),
+            turbulence=plan.turbulence,
+            seeds=given["seeds"],
+            turbulence_ramp_s=plan.turbulence_ramp_s,
+            step_s=plan.step_s,
+            histories=list(given["histories"]),
+            history_every=int(given["history_every"]),
         )
 
     return fly
