@@ -343,7 +343,7 @@ def test_the_pilot_holds_every_dispersed_run_and_its_settings_are_stored(tmp_pat
     """Cm_alpha dispersed across zero: with fixed controls a 40 s doublet in light turbulence
     loses the statically unstable run (Cm_alpha +0.042: alpha leaves the model at 7.3 s) and
     lets the others wander by 15-20 m; with the hold (designed at each run's trim) every run
-    completes, the unstable one after a 27 m dip while hands-off, the others within 5 m."""
+    completes, the unstable one after a 25 m dip while hands-off, the others within 5 m."""
     common = ["montecarlo", "--airspeed", "40", "--altitude", "100", "--duration", "40",
               "--maneuver", "doublet", "--runs", "6", "--seed", "3", "--turbulence", "light",
               "--disperse", "Cm_alpha_per_rad=normal:-0.0121:0.03", "--no-plots"]  # fmt: skip
