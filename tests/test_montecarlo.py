@@ -472,3 +472,30 @@ def test_a_piloted_run_is_simulate_with_the_pilot_at_its_own_trim(gff14):
     np.testing.assert_allclose(
         held.columns["air_alpha_max_rad"], fixed.columns["air_alpha_max_rad"], rtol=0, atol=1e-12
     )
+
+
+def test_a_run_whose_pilot_cannot_be_designed_is_not_flown(gff14, monkeypatch):
+    """A run whose loops cannot be placed (here the design refuses run 1) is a row with status
+    'no pilot', the design's reason, and no reductions; the other runs fly."""
+    import gffsim.pilot
+    from gffsim.errors import NoSolutionError
+    from gffsim.pilot import Pilot, design_pilot
+
+    calls = []
+
+    def refuse_the_second(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise NoSolutionError("the hold's poles cannot be placed at this trim")
+        return design_pilot(*args, **kwargs)
+
+    monkeypatch.setattr(gffsim.pilot, "design_pilot", refuse_the_second)
+    p = plan(gff14, "mass_kg=uniform:18:22", duration_s=2.0, runs=3, pilot=Pilot())
+    chunk = fly_chunk(p, 0, 3)
+    assert chunk.columns["status"].tolist() == ["flown", "no pilot", "flown"]
+    assert (
+        chunk.columns["stop_reason"][1]
+        == "no pilot: the hold's poles cannot be placed at this trim"
+    )
+    assert not chunk.valid["altitude_min_m"][1] and chunk.valid["altitude_min_m"][[0, 2]].all()
+    assert set(chunk.columns["status"]) <= set(STATUSES)

@@ -31,8 +31,9 @@ Draws outside the plausible range
 Runs that are not flown
     Each row has a ``status``: ``flown``; ``no trim`` (the trim does not exist; ``stop_reason``
     is ``"no trim: <reason>"``, a :class:`~gffsim.errors.TrimError` reason such as
-    ``thrust_above_max``); ``elevator limit`` or ``throttle limit`` (below); or ``outside
-    range``. A run that is not flown has no reductions: they are
+    ``thrust_above_max``); ``elevator limit`` or ``throttle limit`` (below); ``outside
+    range``; or, with a pilot, ``no pilot`` (its loops cannot be designed at the run's trim;
+    ``stop_reason`` says why). A run that is not flown has no reductions: they are
     missing (null), never NaN.
 
 The aircraft flown is the rigid aircraft of the paper (COB-2021-1010 eqs 9-14), with its
@@ -110,7 +111,7 @@ START_CONDITIONS: dict[str, tuple[float, float, str]] = {
 }
 _OPEN_BELOW = {"airspeed_mps"}  # a positive airspeed: 0 itself is outside
 
-STATUSES = ("flown", "no trim", "elevator limit", "throttle limit", "outside range")
+STATUSES = ("flown", "no trim", "elevator limit", "throttle limit", "outside range", "no pilot")
 """The ``status`` of a run: flown, or why it was not."""
 
 
@@ -861,6 +862,7 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
                 f"{peak:.3f}, outside 0 (idle) to 1 (maximum)"
             )
 
+    designs = _pilots(plan, aircraft, candidates, condition, status, reason)
     flown = np.flatnonzero(status == "flown")
     columns: dict[str, NDArray[Any]] = {
         "run": np.arange(first, stop, dtype=np.int64),
@@ -878,7 +880,7 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
         same = flown.size == candidates.size  # then every candidate flies: reuse its batch
         flown_aircraft = aircraft if same else _aircraft_rows(plan, values, flown)
         keep = [j for j, i in enumerate(flown) if first + i < plan.histories]
-        fly = simulate_batch if plan.pilot is None else _piloted_batch(plan, condition, flown)
+        fly = simulate_batch if plan.pilot is None else _piloted_batch(plan, designs, flown)
         result = fly(
             flown_aircraft,
             states[flown],
@@ -940,36 +942,51 @@ def fly_chunk(plan: MonteCarloPlan, first: int, stop: int) -> ChunkResult:
     )
 
 
-def _piloted_batch(
-    plan: MonteCarloPlan, condition: dict[str, NDArray[np.float64]], flown: NDArray[np.intp]
-) -> Any:
-    """simulate_batch with the plan's pilot: each run's pilot designed at its own trim
-    (condition), all flown in one parallel loop (:func:`gffsim.pilot.batch.fly_batch_piloted`)
+def _pilots(
+    plan: MonteCarloPlan,
+    aircraft: Aircraft,
+    candidates: NDArray[np.intp],
+    condition: dict[str, NDArray[np.float64]],
+    status: NDArray[Any],
+    reason: NDArray[Any],
+) -> dict[int, Any]:
+    """Each run's pilot, designed at its own trim (run -> PilotDesign); a run whose loops
+    cannot be designed gets status ``no pilot`` and the reason."""
+    if plan.pilot is None:
+        return {}
+    from gffsim.batch import _row
+    from gffsim.errors import NoSolutionError
+    from gffsim.pilot import design_pilot
+    from gffsim.trim import trim
+
+    designs: dict[int, Any] = {}
+    for j, i in enumerate(candidates):
+        if status[i] != "flown":
+            continue
+        one = _row(aircraft, j)
+        point = (condition[name][i] for name in ("airspeed_mps", "altitude_m", "gamma_rad"))
+        try:
+            trimmed = trim(one, *(float(v) for v in point))
+            designs[int(i)] = design_pilot(
+                one, trimmed, plan.pilot, engine=plan.engine, servo=plan.actuator
+            )
+        except NoSolutionError as error:
+            status[i], reason[i] = "no pilot", f"no pilot: {error}"
+    return designs
+
+
+def _piloted_batch(plan: MonteCarloPlan, designs: dict[int, Any], flown: NDArray[np.intp]) -> Any:
+    """simulate_batch with the plan's pilot: the runs' pilots (designed at their trims by
+    :func:`_pilots`) flown in one parallel loop (:func:`gffsim.pilot.batch.fly_batch_piloted`)
     through the gusts of their seeds, as the fixed-controls batch meets them."""
 
     def fly(
         aircraft: Aircraft, states: NDArray[np.float64], duration_s: float, **given: Any
     ) -> Any:
-        from gffsim.batch import _row
         from gffsim.dynamics.kernel import kernel_parameters
-        from gffsim.pilot import design_pilot
         from gffsim.pilot.batch import fly_batch_piloted
-        from gffsim.trim import trim
 
         count = states.shape[0]
-        designs = []
-        for j in range(count):
-            one = _row(aircraft, j)
-            i = int(flown[j])
-            trimmed = trim(
-                one,
-                float(condition["airspeed_mps"][i]),
-                float(condition["altitude_m"][i]),
-                float(condition["gamma_rad"][i]),
-            )
-            designs.append(
-                design_pilot(one, trimmed, plan.pilot, engine=plan.engine, servo=plan.actuator)
-            )
         params = kernel_parameters(aircraft)
         params = np.ascontiguousarray(np.broadcast_to(params, (count, params.shape[1])))
         return fly_batch_piloted(
@@ -977,7 +994,7 @@ def _piloted_batch(
             states,
             np.asarray(given["base_inputs"], dtype=float),
             duration_s,
-            designs,
+            [designs[int(i)] for i in flown],
             elevator=plan.elevator,
             throttle=plan.throttle,
             vehicle=(plan.actuator, plan.engine, plan.burn_fuel),

@@ -379,7 +379,13 @@ def _hold_gains(
 
     with warnings.catch_warnings():  # the robust method's own tolerance, not the placement's
         warnings.simplefilter("ignore")
-        placed = place_poles(phi, gamma, np.exp(np.array(poles_s) * period_s), maxiter=100)
+        try:
+            placed = place_poles(phi, gamma, np.exp(np.array(poles_s) * period_s), maxiter=30)
+        except (ValueError, np.linalg.LinAlgError):
+            raise NoSolutionError(
+                "the hold's poles cannot be placed at this trim: the elevator and the throttle "
+                "do not reach every mode (an elevator or thrust without effect)"
+            ) from None
     return np.asarray(placed.gain_matrix, dtype=float)
 
 
