@@ -27,7 +27,8 @@ the trim, whose theta, airspeed, altitude, elevator and throttle are the referen
     e^{-tau s}``, so that the open loop near crossover is ``Y_p Y_c = omega_c e^{-tau s} / s``
     (McRuer & Krendel, *Mathematical Models of Human Pilot Behavior*, AGARDograph 188, 1974;
     McRuer & Jex, IEEE Trans. HFE-8, 1967). The delay is a line of ``tau rate_hz`` samples;
-    ``K_p`` (on the attitude error) and ``K_p T_L`` (on the pitch rate) solve
+    ``K_p`` (on the attitude error) and ``-K_p T_L`` (on the pitch rate, the error's rate
+    being -q) solve
     ``L(e^{j omega_c T}) = -j e^{-j omega_c tau}`` on the airframe with the throttle fixed,
     which is linear in them. The pilot's attitude target and the throttle come from slow outer
     loops on altitude and airspeed: a linear-quadratic regulator
@@ -186,7 +187,8 @@ class PilotDesign:
         What was asked for.
     gains
         The state-feedback gains (hold), shape ``(2, m)``; for the crossover pilot row 0 holds
-        ``K_p`` and ``K_p T_L`` in its first two places and row 1 is zero.
+        ``K_p`` and ``-K_p T_L`` (on the attitude error and the pitch rate) in its first two
+        places, and the rest is zero.
     outer
         The crossover pilot's outer-loop gains, shape ``(2, m)`` (zero for the hold).
     references
@@ -396,7 +398,7 @@ def _crossover_gains(
     delay_s: float,
     period_s: float,
 ) -> NDArray[np.float64]:
-    """(K_p, K_p T_L) on (theta_c - theta, q): with the loop broken at the pilot's output,
+    """(K_p, -K_p T_L) on (theta_c - theta, q): with the loop broken at the pilot's output,
     the return ratio is L = -F w, so F w(z_c) = j e^{-j omega_c tau} at z_c = e^{j omega_c T}."""
     c = np.zeros((2, phi.shape[0]))
     c[0, 2], c[1, 3] = -1.0, 1.0
