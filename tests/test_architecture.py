@@ -79,6 +79,10 @@ CORE = [
     "identification/transfer_function",
     "identification/frequency_regression",
     "identification/synthetic",
+    "pilot/ranges",
+    "pilot/design",
+    "pilot/loop",
+    "pilot/batch",
 ]
 CORE_MODULES = {"gffsim." + m.replace("/", ".") for m in CORE}
 # packages whose __init__ runs when a core module in them is imported; they may load core only
@@ -91,6 +95,7 @@ CORE_PACKAGES = {
     "gffsim.flightdata",
     "gffsim.identification",
     "gffsim.export",
+    "gffsim.pilot",
 }
 # the packages' first-use loader (standard library only), which every package __init__ uses
 PLUMBING = {"gffsim._lazy"}

@@ -16,7 +16,6 @@ manoeuvre, as in :func:`gffsim.simulate.simulate` for a sampled input. At 10 ms 
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -26,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gffsim import _numba
-from gffsim.aircraft.model import Aircraft
+from gffsim.aircraft.model import Aircraft, aircraft_row
 from gffsim.atmosphere import _density
 from gffsim.dynamics.kernel import (
     OUTPUT_NAMES,
@@ -564,24 +563,6 @@ def _gusts_on_grid(
     )
 
 
-def _row(aircraft: Aircraft | Sequence[Aircraft], i: int) -> Aircraft:
-    """Aircraft i of a list, of a stacked batch, or the one aircraft."""
-    if not isinstance(aircraft, Aircraft):
-        return aircraft[i]
-    if np.ndim(aircraft.mass_kg) == 0:
-        return aircraft
-
-    def pick(obj: Any) -> dict[str, Any]:
-        return {
-            f.name: getattr(obj, f.name)[i]
-            for f in dataclasses.fields(obj)
-            if isinstance(getattr(obj, f.name), np.ndarray)
-        }
-
-    aero = dataclasses.replace(aircraft.aero, **pick(aircraft.aero))
-    return dataclasses.replace(aircraft, aero=aero, **pick(aircraft))
-
-
 def _adaptive(
     aircraft: Aircraft | Sequence[Aircraft],
     states: NDArray[np.float64],
@@ -612,7 +593,7 @@ def _adaptive(
     stop_time = np.empty(count)
     power = {"throttle_increment" if engine else "thrust": signals[1]}
     for i in range(count):
-        one = _row(aircraft, i)
+        one = aircraft_row(aircraft, i)
         run = simulate(
             one,
             states[i],

@@ -954,7 +954,7 @@ def _pilots(
     cannot be designed gets status ``no pilot`` and the reason."""
     if plan.pilot is None:
         return {}
-    from gffsim.batch import _row
+    from gffsim.aircraft.model import aircraft_row
     from gffsim.errors import NoSolutionError
     from gffsim.pilot import design_pilot
     from gffsim.trim import trim
@@ -963,7 +963,7 @@ def _pilots(
     for j, i in enumerate(candidates):
         if status[i] != "flown":
             continue
-        one = _row(aircraft, j)
+        one = aircraft_row(aircraft, j)
         point = (condition[name][i] for name in ("airspeed_mps", "altitude_m", "gamma_rad"))
         try:
             trimmed = trim(one, *(float(v) for v in point))

@@ -10,7 +10,13 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from gffsim.aircraft.model import AeroDerivatives, AeroTables, Aircraft, stack_aircraft
+from gffsim.aircraft.model import (
+    AeroDerivatives,
+    AeroTables,
+    Aircraft,
+    aircraft_row,
+    stack_aircraft,
+)
 
 if TYPE_CHECKING:
     from gffsim.aircraft.files import (
@@ -30,6 +36,7 @@ __all__ = [
     "AeroDerivatives",
     "AeroTables",
     "Aircraft",
+    "aircraft_row",
     "aircraft_to_data",
     "load_aircraft",
     "parse_aircraft",

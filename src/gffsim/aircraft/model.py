@@ -20,7 +20,14 @@ if TYPE_CHECKING:  # annotations only: the core imports no more than it uses
     from gffsim.propulsion import Engine
     from gffsim.sensors import Sensor
 
-__all__ = ["AeroDerivatives", "AeroTables", "Aircraft", "ElevatorCalibration", "stack_aircraft"]
+__all__ = [
+    "AeroDerivatives",
+    "AeroTables",
+    "Aircraft",
+    "ElevatorCalibration",
+    "aircraft_row",
+    "stack_aircraft",
+]
 
 
 @dataclass(frozen=True)
@@ -362,3 +369,35 @@ def stack_aircraft(aircraft: Sequence[Aircraft]) -> Aircraft:
         raise ValueError("stack_aircraft needs at least one aircraft")
     _check_shared(list(aircraft))
     return Aircraft(**_stack_numeric(list(aircraft)))
+
+
+def aircraft_row(aircraft: Aircraft | Sequence[Aircraft], i: int) -> Aircraft:
+    """Aircraft ``i`` of a list, of a stacked batch (the inverse of :func:`stack_aircraft`), or
+    the one aircraft itself.
+
+    Parameters
+    ----------
+    aircraft
+        A list of aircraft, a stacked batch, or one aircraft.
+    i
+        The row [-].
+
+    Returns
+    -------
+    Aircraft
+        One aircraft, its fields floats.
+    """
+    if not isinstance(aircraft, Aircraft):
+        return aircraft[i]
+    if np.ndim(aircraft.mass_kg) == 0:
+        return aircraft
+
+    def pick(obj: Any) -> dict[str, Any]:
+        return {
+            f.name: getattr(obj, f.name)[i]
+            for f in dataclasses.fields(obj)
+            if isinstance(getattr(obj, f.name), np.ndarray)
+        }
+
+    aero = dataclasses.replace(aircraft.aero, **pick(aircraft.aero))
+    return dataclasses.replace(aircraft, aero=aero, **pick(aircraft))
