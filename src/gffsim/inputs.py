@@ -330,6 +330,11 @@ class Sampled:
     values: NDArray[np.float64]
     interpolation: str = "zoh"
     source: str = ""
+    # made once in __post_init__ from the above, not given (see there)
+    _held: NDArray[np.float64] = field(init=False, repr=False, compare=False)
+    _after: NDArray[np.float64] = field(init=False, repr=False, compare=False)
+    _ranks: NDArray[np.float64] = field(init=False, repr=False, compare=False)
+    _range: tuple[float, float] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         time_s = np.array(self.time_s, dtype=float).reshape(-1)
@@ -354,6 +359,14 @@ class Sampled:
         values.flags.writeable = False
         object.__setattr__(self, "time_s", time_s)
         object.__setattr__(self, "values", values)
+        # made once, not per call: the held values (0 before the first sample), the times
+        # after a -inf (see __call__), the rank of each sample, and the value range
+        object.__setattr__(self, "_held", np.concatenate(([0.0], values)))
+        object.__setattr__(self, "_after", np.concatenate(([-np.inf], time_s)))
+        object.__setattr__(self, "_ranks", np.arange(1.0, time_s.size + 1.0))
+        object.__setattr__(
+            self, "_range", (min(0.0, float(values.min())), max(0.0, float(values.max())))
+        )
 
     def __call__(self, time_s: ArrayLike) -> NDArray[np.float64]:
         """The signal at ``time_s`` [s] (any shape)."""
@@ -362,8 +375,23 @@ class Sampled:
             # np.interp holds the end values outside the samples; before the first it is 0
             inside = np.interp(t, self.time_s, self.values)
             return np.where(t < self.time_s[0], 0.0, inside)
-        held = np.concatenate(([0.0], self.values))
-        return held[np.searchsorted(self.time_s, t, side="right")]
+        return self._held[self._samples_until(t)]
+
+    def _samples_until(self, t: NDArray[np.float64]) -> NDArray[np.intp]:
+        """How many sample times are at or before each ``t``: ``np.searchsorted(time_s, t,
+        side="right")``, exactly, found by :func:`numpy.interp` of the ranks 1..n.
+
+        numpy's interp starts each search where the previous one ended, so a sorted ``t`` (a
+        simulation's step times) costs a constant per time instead of a binary search's
+        log2(n) cache misses: 6000 times on 6000 samples in about half the time. Between
+        samples i and i + 1 the interpolated rank is i + 1 plus a fraction in [0, 1] that
+        rounding can carry to i + 2, never below i + 1; one comparison with the time before
+        takes that back. A NaN time counts as before the first sample.
+        """
+        n = self.time_s.size
+        rank = np.asarray(np.interp(t, self.time_s, self._ranks, left=0.0)).astype(np.intp)
+        np.clip(rank, 0, n, out=rank)  # a NaN's rank is undefined
+        return rank - (self._after[rank] > t)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Sampled):
@@ -394,7 +422,7 @@ class Sampled:
     @property
     def is_zero(self) -> bool:
         """True when the signal is zero at every time."""
-        return not np.any(self.values)
+        return self._range == (0.0, 0.0)
 
     @property
     def value_range(self) -> tuple[float, float]:
@@ -402,7 +430,7 @@ class Sampled:
 
         Linear interpolation never leaves the range of the samples, so this is exact for both.
         """
-        return min(0.0, float(self.values.min())), max(0.0, float(self.values.max()))
+        return self._range
 
     def describe(self, unit: str = "", factor: float = 1.0) -> str:
         """The input in words, e.g. ``"6001 samples (zero-order hold) from in.csv, 0 to 60 s,

@@ -297,6 +297,11 @@ def path_loop(
 ) -> Any:
     """Fly one aircraft over the grid, keeping every step (compiled by numba).
 
+    As in :func:`batch_loop`, each step's first stage is evaluated at the previous step's end
+    with the inputs there (the same numbers as :func:`gffsim.dynamics.kernel.rk4_step`), from
+    the flow its stop limits were checked with; a one-step ring of stages is written once, at
+    the end.
+
     Parameters
     ----------
     p
@@ -329,12 +334,34 @@ def path_loop(
         if the state stopped being finite.
     """
     n = grid.shape[0] - 1
+    servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
     z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], z0[6], z0[7], z0[8])
     for j in range(_STATES):
         states[0, j] = z0[j]
+    if n == 0:
+        return 0, 0
     gust_u = (0.0, 0.0, 0.0)
     gust_w = (0.0, 0.0, 0.0)
+    if windy:
+        gust_u = (wind[0, 0], 0.0, 0.0)
+        gust_w = (wind[0, 1], 0.0, 0.0)
     density = local_density(z[4])
+    # each step's first stage is evaluated at the previous step's end, from the flow that the
+    # stop limits were checked with there (one flow per step end, not two)
+    k1 = vehicle_rates_loads(
+        z,
+        flow(z, gust_u[0], gust_w[0], windy),
+        base[0] + commands[0, 0, 0],
+        base[1] + commands[0, 0, 1],
+        density[0],
+        servo,
+        engine,
+        burn,
+        p,
+    )[0]
+    s1, s2, s3, s4 = k1, k1, k1, k1
+    every_step = stages.shape[0] == n  # else a one-step ring, written once, at the end
+    flown, fired = n, 0
     for k in range(n):
         step = grid[k + 1] - grid[k]
         elevator = (
@@ -350,30 +377,50 @@ def path_loop(
         if windy:
             gust_u = (wind[2 * k, 0], wind[2 * k + 1, 0], wind[2 * k + 2, 0])
             gust_w = (wind[2 * k, 1], wind[2 * k + 1, 1], wind[2 * k + 2, 1])
-        z, k1, k2, k3, k4 = rk4_step(
-            z, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
+        z, s1, s2, s3, s4 = rk4_step_from(
+            z, k1, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
         )
-        density = local_density(z[4])
         total = 0.0
-        kept = k % stages.shape[0]  # every step, or only the last (a one-step ring)
         for j in range(_STATES):
             states[k + 1, j] = z[j]
-            stages[kept, 0, j] = k1[j]
-            stages[kept, 1, j] = k2[j]
-            stages[kept, 2, j] = k3[j]
-            stages[kept, 3, j] = k4[j]
             total += z[j]
+        if every_step:
+            for j in range(_STATES):
+                stages[k, 0, j] = s1[j]
+                stages[k, 1, j] = s2[j]
+                stages[k, 2, j] = s3[j]
+                stages[k, 3, j] = s4[j]
         if not math.isfinite(total):
-            return k + 1, -1
+            flown, fired = k + 1, -1
+            break
         air = flow(z, gust_u[2], gust_w[2], windy)
-        margins = limit_margins(z, air, ground_m, min_airspeed_mps, vehicle[2], p)
-        fired = 0
+        margins = limit_margins(z, air, ground_m, min_airspeed_mps, burn, p)
         for j in range(_LIMITS):
             if margins[j] <= 0.0:
                 fired |= 1 << j
         if fired:
-            return k + 1, fired
-    return n, 0
+            flown = k + 1
+            break
+        density = local_density(z[4])
+        if k + 1 < n:
+            k1 = vehicle_rates_loads(
+                z,
+                air,
+                base[0] + commands[k + 1, 0, 0],
+                base[1] + commands[k + 1, 0, 1],
+                density[0],
+                servo,
+                engine,
+                burn,
+                p,
+            )[0]
+    if not every_step:
+        for j in range(_STATES):
+            stages[0, 0, j] = s1[j]
+            stages[0, 1, j] = s2[j]
+            stages[0, 2, j] = s3[j]
+            stages[0, 3, j] = s4[j]
+    return flown, fired
 
 
 def batch_loop(
