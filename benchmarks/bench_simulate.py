@@ -10,9 +10,10 @@ the ratio to one evaluation of the equations of motion and to a trim.
 
 It then replays 60 s of a 100 Hz logged elevator (a 0.5 Hz sine of 1 deg plus 0.2 deg of white
 noise per sample, held between samples) and prints its time as a ratio to the 20 s doublet
-(goal <= 2), its alpha error against the same hold integrated by DOP853 restarted at every
-sample at rtol 1e-12 (goal <= 1e-6 rad, over the first 10 s), and the time that restarting
-at every sample takes at the default tolerances.
+(goal <= 2), both timed in interleaved rounds (the machine is shared: a load that comes and
+goes falls on both), by the medians and by the best times; its alpha error against the same
+hold integrated by DOP853 restarted at every sample at rtol 1e-12 (goal <= 1e-6 rad, over the
+first 10 s); and the time that restarting at every sample takes at the default tolerances.
 """
 
 from __future__ import annotations
@@ -28,13 +29,22 @@ from gffsim.inputs import PiecewiseConstant, Sampled
 from gffsim.simulate import simulate
 
 
-def best_and_median(function, repeats: int) -> tuple[float, float]:
+def timed(function, repeats: int) -> list[float]:
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         function()
         times.append(time.perf_counter() - start)
+    return times
+
+
+def best_and_median(function, repeats: int) -> tuple[float, float]:
+    times = timed(function, repeats)
     return min(times), statistics.median(times)
+
+
+ROUNDS = 40  # interleaved rounds of the replay and the doublet
+PER_ROUND = 5
 
 
 def main() -> None:
@@ -74,10 +84,14 @@ def main() -> None:
     def replay() -> gffsim.SimulationResult:
         return simulate(aircraft, trimmed, 60.0, elevator=Sampled(t, logged))
 
+    # the two interleaved in rounds, so that the load of the shared machine falls on both
     replay()
-    replay_best, replay_median = best_and_median(replay, 7)
-    best_again, _ = best_and_median(run, 30)  # the doublet again, around the replay
-    doublet_best = min(best, best_again)
+    doublets, replays = [], []
+    for _ in range(ROUNDS):
+        doublets += timed(run, PER_ROUND)
+        replays += timed(replay, PER_ROUND)
+    replay_best, replay_median = min(replays), statistics.median(replays)
+    doublet_best, doublet_median = min(doublets), statistics.median(doublets)
     first = t < 10.0
     hold = PiecewiseConstant(tuple(t[first]), tuple(logged[first]))
     tight = simulate(aircraft, trimmed, 10.0, elevator=hold, rtol=1e-12, atol=1e-14)
@@ -92,9 +106,16 @@ def main() -> None:
     )
     restart = time.perf_counter() - restart_start
 
-    print("replay of 60 s of a 100 Hz elevator (6000 samples, zero-order hold)")
-    print(f"  best   {replay_best * 1e3:8.2f} ms   median {replay_median * 1e3:8.2f} ms")
-    print(f"  ratio to the 20 s doublet: {replay_best / doublet_best:.1f}  (goal <= 2)")
+    print(
+        "replay of 60 s of a 100 Hz elevator (6000 samples, zero-order hold), "
+        f"{ROUNDS} rounds of {PER_ROUND} replays and {PER_ROUND} 20 s doublets"
+    )
+    print(f"  replay  best {replay_best * 1e3:8.2f} ms   median {replay_median * 1e3:8.2f} ms")
+    print(f"  doublet best {doublet_best * 1e3:8.2f} ms   median {doublet_median * 1e3:8.2f} ms")
+    print(
+        f"  ratio to the 20 s doublet: {replay_median / doublet_median:.2f} by the medians, "
+        f"{replay_best / doublet_best:.2f} by the best times (goal <= 2)"
+    )
     print(f"  alpha error vs the same hold at rtol 1e-12: {replay_error:.2e} rad (goal <= 1e-6)")
     print(
         f"  restarting DOP853 at every sample instead: {restart * 1e3:8.0f} ms "

@@ -131,3 +131,30 @@ def test_bad_samples_are_refused(times, values, interpolation, fragment):
 
     with pytest.raises(InputError, match=fragment):
         Sampled(times, values, interpolation)
+
+
+def test_a_held_sampled_input_is_the_piecewise_constant_of_its_samples():
+    from gffsim.inputs import Sampled
+
+    # two searches for the same hold: Sampled's (np.interp of the sample ranks, corrected by
+    # one comparison) and PiecewiseConstant's (np.searchsorted), at every sample, a float
+    # either side of it (where interpolated ranks round up) and at random times, sorted as a
+    # simulation asks and not, over sample spacings from 1 us to 1000 s
+    rng = np.random.default_rng(3)
+    for _ in range(60):
+        n = int(rng.integers(1, 400))
+        t = np.cumsum(rng.uniform(1e-3, 1.0, n)) * 10.0 ** rng.uniform(-3, 3)
+        u = rng.standard_normal(n)
+        held, same = Sampled(t, u), PiecewiseConstant(tuple(t), tuple(u))
+        probe = np.concatenate(
+            (
+                t,
+                np.nextafter(t, -np.inf),
+                np.nextafter(t, np.inf),
+                rng.uniform(-1.0, 1.1 * t[-1], 300),
+                [0.0, np.inf],
+            )
+        )
+        for times in (probe, np.sort(probe)):
+            np.testing.assert_array_equal(held(times), same(times))
+    assert held(float(t[0])) == u[0] and held(np.nextafter(t[0], 0.0)) == 0.0

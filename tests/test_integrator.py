@@ -98,6 +98,36 @@ def test_the_compiled_loop_and_plain_python_agree():
     np.testing.assert_allclose(compiled_stages, python_stages, rtol=1e-12, atol=1e-12)
 
 
+def test_the_one_step_ring_keeps_the_last_steps_stages():
+    # only the last step's stage derivatives are kept (written once, at the end): they are
+    # those of the run that keeps every step, and the states are the same
+    aircraft = load_aircraft()
+    t = trim(aircraft, 40.0, 100.0)
+    grid = step_grid(np.array([0.0, 1.0, 1.5, 2.0, 3.0]), 0.01)
+    commands = np.zeros((grid.size - 1, 3, 2))
+    commands[:, :, 0] = stage_commands(doublet(math.radians(1.0), 1.0, 0.5), grid)
+    runs = [
+        fly_path(
+            kernel_parameters(aircraft)[0],
+            np.concatenate((t.state, t.inputs, [0.0])),
+            t.inputs,
+            grid,
+            commands,
+            None,
+            0.0,
+            5.0,
+            compiled=_numba.available(),
+            every_stage=every_stage,
+        )
+        for every_stage in (True, False)
+    ]
+    (states, stages, steps, _), (ring_states, ring, ring_steps, _) = runs
+    assert steps == ring_steps == 300 and stages.shape == (300, 4, 9) and ring.shape == (1, 4, 9)
+    np.testing.assert_array_equal(ring_states, states)
+    np.testing.assert_array_equal(ring[0], stages[-1])
+    assert np.any(stages[-1] != stages[-2])  # a different step's would not do
+
+
 _CACHE_PROBE = """
 import json, math
 import numpy as np

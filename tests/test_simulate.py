@@ -750,3 +750,20 @@ def test_samples_on_the_step_ends_equal_those_of_the_continuous_extension(gff14,
     a = simulate(gff14, trim_40mps, 30.0, elevator=nose_up, rate_hz=100.0)
     b = simulate(gff14, trim_40mps, 30.0, elevator=nose_up, rate_hz=300.0)
     assert a.stopped_early and a.stop_time_s == pytest.approx(b.stop_time_s, abs=1e-12)
+
+
+def test_a_replay_reports_at_each_output_time_the_input_held_there(gff14, trim_40mps):
+    from gffsim.dynamics import observations
+    from gffsim.inputs import PiecewiseConstant, Sampled
+
+    # samples at k * 0.01 s (np.arange) fall a float after some output times k / 100 Hz: the
+    # input held at such a time is the previous sample's, as the signal itself says (read here
+    # by PiecewiseConstant's own search), and n_z is the observation model's at those inputs
+    t, u = _logged_elevator(6.0)
+    replay = simulate(gff14, trim_40mps, 6.0, elevator=Sampled(t, u))
+    assert np.count_nonzero(t > replay.time_s[:-1]) > 50
+    held = trim_40mps.inputs[0] + PiecewiseConstant(tuple(t), tuple(u))(replay.time_s)
+    np.testing.assert_array_equal(replay.elevator_rad, held)
+    np.testing.assert_array_equal(replay.thrust_N, trim_40mps.inputs[1])
+    expected = observations(replay.states, replay.inputs, gff14)["nz_g"]
+    np.testing.assert_allclose(replay.extra["nz_g"], expected, rtol=1e-15, atol=0)

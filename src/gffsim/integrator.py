@@ -126,7 +126,9 @@ def stage_times(
     return starts, np.minimum(starts + 0.5 * (ends - starts), before_end), before_end
 
 
-def stage_commands(signal: Any, grid_s: NDArray[np.float64]) -> NDArray[np.float64]:
+def stage_commands(
+    signal: Any, grid_s: NDArray[np.float64], out: NDArray[np.float64] | None = None
+) -> NDArray[np.float64]:
     """A signal at each step's three input stages (:func:`stage_times`), shape ``(n, 3)``.
 
     A signal that is held between its breakpoints (a :class:`~gffsim.inputs.PiecewiseConstant`,
@@ -141,16 +143,22 @@ def stage_commands(signal: Any, grid_s: NDArray[np.float64]) -> NDArray[np.float
     grid_s
         Step ends [s], shape ``(n + 1,)``, with every breakpoint of ``signal`` inside the
         grid's span among them.
+    out
+        An array of shape ``(n, 3)`` to fill (a view of a larger one), or None for a new one.
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(n, 3)``, in the signal's unit.
+        Shape ``(n, 3)``, in the signal's unit (``out`` when given).
     """
+    if out is None:
+        out = np.empty((grid_s.size - 1, 3))
     if getattr(signal, "held", False):
-        held = signal(grid_s[:-1])
-        return np.repeat(held[:, None], 3, axis=1)
-    return np.column_stack([signal(times) for times in stage_times(grid_s)])
+        out[:] = signal(grid_s[:-1])[:, None]
+    else:
+        for stage, times in enumerate(stage_times(grid_s)):
+            out[:, stage] = signal(times)
+    return out
 
 
 def _extremes(high: Any, low: Any, y: Any) -> Any:

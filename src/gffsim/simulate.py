@@ -708,11 +708,12 @@ def simulate(
         # with every output sample on a step end (and no sensor reading between), the loop
         # keeps only the last step's stages, for a stop
         every_stage = bool(parts.sensors) or not _on_grid(sample_times, grid)
+        step_inputs = _step_inputs((elevator_signal, power_signal), grid)
         trajectory, stop_reason, stop_time = _integrate_compiled(
             aircraft,
             layout,
             (u_base[Input.ELEVATOR], power_base),
-            (elevator_signal, power_signal),
+            step_inputs,
             grid,
             (x0, float(u_base[Input.ELEVATOR]), float(u_base[Input.THRUST])),
             wind,
@@ -735,14 +736,27 @@ def simulate(
         )
     sample_times = sample_times[sample_times <= stop_time]
 
-    def signals_at(time_s: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
+    def signals_at(
+        time_s: NDArray[np.float64], z: NDArray[np.float64] | None = None
+    ) -> dict[str, NDArray[np.float64]]:
         elevator_cmd, power_cmd = commands(time_s)
-        return vehicle_signals(
-            aircraft, layout, wind, time_s, trajectory(time_s), elevator_cmd, power_cmd
-        )
+        z = trajectory(time_s) if z is None else z
+        return vehicle_signals(aircraft, layout, wind, time_s, z, elevator_cmd, power_cmd)
 
-    signals = signals_at(sample_times)
-    states = np.column_stack([signals.pop(name) for name in STATE_NAMES])
+    z_samples = trajectory(sample_times)
+    on_grid = None
+    if steps_per_span is not None:  # held inputs at the step ends: those the loop flew
+        bases = (u_base[Input.ELEVATOR], power_base)
+        on_grid = _held_on_grid(
+            sample_times, grid, step_inputs, bases, elevator_signal, power_signal
+        )
+    if on_grid is None:
+        signals = signals_at(sample_times, z_samples)
+    else:
+        signals = vehicle_signals(aircraft, layout, wind, sample_times, z_samples, *on_grid)
+    for name in STATE_NAMES:  # the states are the trajectory's first columns
+        del signals[name]
+    states = np.ascontiguousarray(z_samples[:, : len(STATE_NAMES)])
     inputs = np.column_stack([signals.pop(name) for name in INPUT_NAMES])
     streams = np.random.SeedSequence(_child_seed(setup.seed, 1)).spawn(max(len(parts.sensors), 1))
     for sensor, stream in zip(parts.sensors, streams, strict=False):
@@ -974,11 +988,56 @@ def _stop_within_last_step(
     return events[first][0], float(stop_time)
 
 
+def _step_inputs(
+    signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
+    grid_s: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """The elevator and power increments at each step's three input stages
+    (:func:`gffsim.integrator.stage_commands`), shape ``(n, 3, 2)``."""
+    from gffsim.integrator import stage_commands
+
+    commands = np.zeros((grid_s.size - 1, 3, 2))
+    for j, signal in enumerate(signals):
+        if not signal.is_zero:  # a signal held at zero (no input) needs no evaluation
+            stage_commands(signal, grid_s, out=commands[:, :, j])
+    return commands
+
+
+def _held_on_grid(
+    time_s: NDArray[np.float64],
+    grid_s: NDArray[np.float64],
+    step_inputs: NDArray[np.float64],
+    bases: tuple[float, float],
+    *signals: PiecewiseConstant | Sampled,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The elevator and power commands at output times that are the grid's first step ends,
+    read from the step inputs the loop flew (no search of the signals), or None when the
+    times are not such step ends or an input is not held.
+
+    Every switch of a held input is a step end, so at a time at or after step end k the input
+    is step k's, and at a time within 1e-9 of a step before it (an output time ``k / rate_hz``
+    against a sample time rounded a little later) step k - 1's: the signals' own values there,
+    exactly. At the last step end, the signals are read.
+    """
+    if not all(s.held for s in signals) or not _grid_prefix(time_s, grid_s):
+        return None
+    count, steps = time_s.size, grid_s.size - 1
+    after = np.empty((count, 2))
+    after[: min(count, steps)] = step_inputs[:count, 0, :]
+    if count > steps:
+        after[steps] = [float(s(grid_s[steps])) for s in signals]
+    before = np.empty((count, 2))
+    before[0] = after[0]  # the first output time is the grid's start, 0
+    before[1:] = step_inputs[: count - 1, 0, :]
+    value = np.where((time_s >= grid_s[:count])[:, None], after, before)
+    return bases[0] + value[:, 0], bases[1] + value[:, 1]
+
+
 def _integrate_compiled(
     aircraft: Aircraft,
     layout: VehicleLayout,
     base: tuple[float, float],
-    signals: tuple[PiecewiseConstant | Sampled, PiecewiseConstant | Sampled],
+    commands: NDArray[np.float64],
     grid_s: NDArray[np.float64],
     start: tuple[NDArray[np.float64], float, float],
     wind: WindField | None,
@@ -989,8 +1048,9 @@ def _integrate_compiled(
 ) -> tuple[_FixedStepTrajectory, str, float]:
     """Classical RK4 of the vehicle in the compiled kernel (:func:`gffsim.integrator.
     fly_path`), on ``grid_s``, whose steps end on every input switch. The inputs at every
-    stage time (start, middle, just before the end) and the wind at every step end and middle
-    are evaluated once, before the loop. No step straddles a switch, so a held input is
+    stage time (start, middle, just before the end; ``commands``, from :func:`_step_inputs`)
+    and the wind at every step end and middle are evaluated once, before the loop. No step
+    straddles a switch, so a held input is
     integrated exactly as held; a linearly interpolated one is evaluated at each stage time.
     Numba compiles the kernel on the first run on a machine and caches it; without numba the
     same loop runs in Python.
@@ -1000,12 +1060,9 @@ def _integrate_compiled(
     reason and the stop time [s].
     """
     from gffsim import _numba
-    from gffsim.integrator import fly_path, stage_commands
+    from gffsim.integrator import fly_path
 
     steps = grid_s.size - 1
-    commands = np.empty((steps, 3, 2))
-    commands[:, :, 0] = stage_commands(signals[0], grid_s)
-    commands[:, :, 1] = stage_commands(signals[1], grid_s)
     gusts = None
     if wind is not None:
         times = np.empty(2 * steps + 1)
@@ -1025,9 +1082,11 @@ def _integrate_compiled(
         vehicle=vehicle,
         every_stage=every_stage,
     )
-    # the kernel's vehicle state keeps all nine; the layout only the subsystems flown
+    # the kernel's vehicle state keeps all nine; the layout only the subsystems flown (a
+    # view when they are the first columns, as for the rigid aircraft alone)
     columns = [*range(len(State)), *(6 + j for j in range(3) if vehicle[j])]
-    states, stages = states[:, columns], stages[:, :, columns]
+    kept = slice(0, len(columns)) if columns == list(range(len(columns))) else columns
+    states, stages = states[:, kept], stages[:, :, kept]
     if fired < 0:
         raise NoSolutionError(
             f"the simulation diverged near t = {grid_s[flown]:.6g} s: a state became infinite "
