@@ -155,6 +155,10 @@ def test_a_held_sampled_input_is_the_piecewise_constant_of_its_samples():
                 [0.0, np.inf],
             )
         )
-        for times in (probe, np.sort(probe)):
+        # and runs of consecutive samples after one time (a grid's step starts when its steps
+        # are the sample intervals), which are found without a search
+        start = int(rng.integers(0, n))
+        run = np.concatenate(([rng.uniform(0.0, t[start])], t[start:]))
+        for times in (probe, np.sort(probe), run, run[: max(3, run.size // 2)], t):
             np.testing.assert_array_equal(held(times), same(times))
     assert held(float(t[0])) == u[0] and held(np.nextafter(t[0], 0.0)) == 0.0

@@ -388,10 +388,29 @@ class Sampled:
         rounding can carry to i + 2, never below i + 1; one comparison with the time before
         takes that back. A NaN time counts as before the first sample.
         """
+        run = self._run_of_samples(t)
+        if run is not None:
+            return run
         n = self.time_s.size
         rank = np.asarray(np.interp(t, self.time_s, self._ranks, left=0.0)).astype(np.intp)
         np.clip(rank, 0, n, out=rank)  # a NaN's rank is undefined
         return rank - (self._after[rank] > t)
+
+    def _run_of_samples(self, t: NDArray[np.float64]) -> NDArray[np.intp] | None:
+        """The ranks of :meth:`_samples_until` without a search when the times after the first
+        are consecutive sample times (a grid's step starts when its steps are the sample
+        intervals: a log replayed at its own rate); None for any other times."""
+        if t.ndim != 1 or t.size < 3:
+            return None
+        first = int(np.searchsorted(self.time_s, t[1], side="left"))  # t[1] is this sample
+        last = first + t.size - 2  # and t[-1] this one
+        if last >= self.time_s.size or self.time_s[first] != t[1] or self.time_s[last] != t[-1]:
+            return None
+        if not np.array_equal(t[1:], self.time_s[first : last + 1]):
+            return None
+        rank = np.arange(first, last + 2)  # t[k] = time_s[first + k - 1]: first + k at or before
+        rank[0] = np.searchsorted(self.time_s, t[0], side="right")
+        return rank
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Sampled):

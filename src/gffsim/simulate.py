@@ -1022,15 +1022,18 @@ def _held_on_grid(
     if not all(s.held for s in signals) or not _grid_prefix(time_s, grid_s):
         return None
     count, steps = time_s.size, grid_s.size - 1
-    after = np.empty((count, 2))
-    after[: min(count, steps)] = step_inputs[:count, 0, :]
-    if count > steps:
-        after[steps] = [float(s(grid_s[steps])) for s in signals]
-    before = np.empty((count, 2))
-    before[0] = after[0]  # the first output time is the grid's start, 0
-    before[1:] = step_inputs[: count - 1, 0, :]
-    value = np.where((time_s >= grid_s[:count])[:, None], after, before)
-    return bases[0] + value[:, 0], bases[1] + value[:, 1]
+    # the step whose input holds at each time (the first time is the grid's start, 0)
+    step = np.arange(count)
+    step -= time_s < grid_s[:count]
+    at_end = step[-1] == steps
+    step[-1] = min(step[-1], steps - 1)
+    commands = []
+    for j, (signal, base) in enumerate(zip(signals, bases, strict=True)):
+        value = step_inputs[:, 0, j][step]
+        if at_end and not signal.is_zero:
+            value[-1] = float(signal(grid_s[steps]))
+        commands.append(base + value)
+    return commands[0], commands[1]
 
 
 def _integrate_compiled(
