@@ -19,7 +19,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["available", "compiled"]
+__all__ = ["available", "compiled", "for_parameters"]
 
 # (module, function, parallel) in dependency order: callees first
 _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
@@ -39,6 +39,11 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.dynamics.kernel", "_turned", False),
     ("gffsim.dynamics.kernel", "angles_near", False),
     ("gffsim.dynamics.kernel", "_flow_with", False),
+    ("gffsim.dynamics.tables", "hermite", False),
+    ("gffsim.dynamics.tables", "_clamped", False),
+    ("gffsim.dynamics.tables", "tabulated_one", False),
+    ("gffsim.dynamics.kernel", "_linear_coefficients", False),
+    ("gffsim.dynamics.kernel", "coefficients", False),
     ("gffsim.dynamics.kernel", "body_loads", False),
     ("gffsim.dynamics.kernel", "_rigid_rates_with", False),
     ("gffsim.dynamics.kernel", "rigid_rates_from_loads", False),
@@ -62,7 +67,16 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "_stop_share", False),
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
+    ("gffsim.pilot.loop", "pilot_loop", False),
 )
+
+# functions whose NumPy form is not numba's: the compiled copy is made from this twin instead;
+# the linear variant (no tables) leaves the table lookup out altogether, since merely having it
+# in the step costs a quarter of the step's time
+_COMPILED_FROM = {
+    "general": {"coefficients": "_coefficients_one"},
+    "linear": {"coefficients": "_linear_coefficients"},
+}
 
 
 @cache
@@ -83,9 +97,35 @@ def _digest(modules: list[types.ModuleType]) -> str:
     return sha.hexdigest()[:12]
 
 
+def for_parameters(params: Any) -> types.SimpleNamespace:
+    """The compiled functions for these kernel parameters: :func:`compiled` with ``linear`` set
+    when they carry no tables (the quicker variant).
+
+    Parameters
+    ----------
+    params
+        Kernel parameters, a row or rows (:func:`gffsim.dynamics.kernel.kernel_parameters`).
+
+    Returns
+    -------
+    types.SimpleNamespace
+        As :func:`compiled`.
+    """
+    from gffsim.dynamics.kernel import P_TABLES
+
+    rows = params.reshape(-1, params.shape[-1])
+    return compiled(linear=not bool(rows[:, P_TABLES].any()))
+
+
 @cache
-def compiled() -> types.SimpleNamespace:
+def compiled(*, linear: bool = False) -> types.SimpleNamespace:
     """The compiled functions, by name (``compiled().batch_loop``).
+
+    Parameters
+    ----------
+    linear
+        Compile the variant that flies the linear derivatives only: quicker, and wrong for an
+        aircraft with tables (:func:`for_parameters` chooses).
 
     Returns
     -------
@@ -100,22 +140,27 @@ def compiled() -> types.SimpleNamespace:
     import numba
 
     from gffsim import actuators, atmosphere, integrator, propulsion
-    from gffsim.dynamics import kernel
+    from gffsim.dynamics import kernel, tables
+    from gffsim.pilot import loop as pilot_loop
 
     modules = {
         "gffsim.actuators": actuators,
         "gffsim.propulsion": propulsion,
         "gffsim.atmosphere": atmosphere,
+        "gffsim.dynamics.tables": tables,
         "gffsim.dynamics.kernel": kernel,
         "gffsim.integrator": integrator,
+        "gffsim.pilot.loop": pilot_loop,
     }
     digest = _digest(list(modules.values()))
     namespaces: dict[str, dict[str, Any]] = {
         name: {**vars(module), "prange": numba.prange} for name, module in modules.items()
     }
     dispatchers: dict[str, Any] = {}
+    variant = "linear" if linear else "general"
     for module_name, function_name, parallel in _FUNCTIONS:
-        original = getattr(modules[module_name], function_name)
+        source = _COMPILED_FROM[variant].get(function_name, function_name)
+        original = getattr(modules[module_name], source)
         clone = types.FunctionType(
             original.__code__,
             namespaces[module_name],
@@ -124,7 +169,7 @@ def compiled() -> types.SimpleNamespace:
             original.__closure__,
         )
         clone.__module__ = module_name
-        clone.__qualname__ = f"{function_name}_{digest}"  # a new cache entry per source
+        clone.__qualname__ = f"{function_name}_{variant}_{digest}"  # a cache entry per source
         dispatchers[function_name] = numba.njit(cache=True, parallel=parallel)(clone)
     for namespace in namespaces.values():  # callees resolve to the compiled copies
         for function_name, dispatcher in dispatchers.items():
