@@ -733,6 +733,20 @@ def _flight_control(aircraft: Aircraft, trim: TrimResult, throttle: float | None
     _sub(position, "input", source)
     _sub(position, "gain", "1")
     _sub(position, "output", "fcs/elevator-pos-rad")
+    normalised = _sub(pitch, "fcs_function", name="fcs/gffsim/elevator-position-norm")
+    _sub(normalised, "description", "the surface over its limit, -1 to +1 (for displays)")
+    normalised.append(
+        _op(
+            "function",
+            _op(
+                "ifthen",
+                _op("ge", _p("fcs/elevator-pos-rad"), _v(0.0)),
+                _op("quotient", _p("fcs/elevator-pos-rad"), _v(high)),
+                _op("quotient", _p("fcs/elevator-pos-rad"), _v(-low)),
+            ),
+        )
+    )
+    _sub(normalised, "output", "fcs/elevator-pos-norm")
 
     engine = _sub(fcs, "channel", name="Throttle")
     moved = _sub(engine, "fcs_function", name="fcs/gffsim/throttle-latch")
@@ -947,7 +961,7 @@ def aircraft_xml(
     propulsion = _sub(root, "propulsion")
     engine = _sub(propulsion, "engine", file=f"{name}_engine")
     thruster = _sub(engine, "thruster", file="direct")
-    _location(thruster, None, 0.0, 0.0, -float(aircraft.thrust_offset_z_m))
+    _location(thruster, None, 0.0, 0.0, 0.0 - float(aircraft.thrust_offset_z_m))  # z up, Z_E down
     orient = _sub(thruster, "orient", unit="DEG")
     for axis in ("roll", "pitch", "yaw"):
         _sub(orient, axis, "0")
@@ -1078,6 +1092,11 @@ def export_jsbsim(
     -------
     JSBSimExport
     """
+    if name is None and not _NAME.match(str(aircraft.name)):
+        raise InputError(
+            f"aircraft name {shown(str(aircraft.name))!r} is not a JSBSim model name (letters, "
+            "digits, '_', '-' and '.'): give --name"
+        )
     model = check_model_name(name if name is not None else str(aircraft.name))
     folder = f"aircraft/{model}"
     files = {

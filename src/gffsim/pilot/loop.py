@@ -15,27 +15,144 @@ where it is.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from gffsim.dynamics.kernel import (
+    OUTPUT_NAMES,
     P_ELEVATOR_MAX,
     P_ELEVATOR_MIN,
+    P_MASS,
     P_THRUST_IDLE,
     P_THRUST_MAX,
     VEHICLE_STATES,
     flow,
     limit_margins,
     local_density,
+    observe_from_loads,
     rk4_step,
+    rk4_step_from,
+    vehicle_rates_loads,
 )
+from gffsim.integrator import DIVERGED, _along, _between3, _extremes, _stop_share
 
-__all__ = ["fly_piloted", "pilot_loop"]
+__all__ = [
+    "fly_piloted",
+    "hands_off_samples",
+    "loop_references",
+    "pilot_batch_loop",
+    "pilot_command",
+    "pilot_loop",
+]
+
+prange = range  # numba.prange in the compiled copy (gffsim._numba)
 
 _STATES = VEHICLE_STATES
 _LIMITS = 5
+_OUTPUTS = len(OUTPUT_NAMES)
+
+
+def pilot_command(
+    z: Any,
+    time_s: float,
+    p: Any,
+    base: Any,
+    frozen: Any,
+    crossover: bool,
+    gains: Any,
+    outer: Any,
+    references: Any,
+    delay: int,
+    vehicle: Any,
+    work: Any,
+    held_e: float,
+    held_p: float,
+) -> Any:
+    """The pilot's commands at one sample, and its memory updated (compiled by numba).
+
+    Parameters
+    ----------
+    z
+        Vehicle state at the sample (nine entries).
+    time_s
+        Time of the sample [s] (the altitude reference rises with it on a climbing trim).
+    p
+        Kernel parameters of the aircraft (its elevator and thrust limits).
+    base
+        Trim elevator [rad] and power (throttle, or thrust [N]).
+    frozen
+        Nonzero while hands-off: the commands and the memory are held.
+    crossover, gains, outer, references, delay, vehicle
+        As for :func:`pilot_loop`.
+    work
+        The loop state (:func:`pilot_loop`), updated in place.
+    held_e, held_p
+        The commands of the previous sample: elevator [rad] and power increments.
+
+    Returns
+    -------
+    tuple
+        The elevator [rad] and power increments over ``base``, within the elevator limits
+        (and, without an engine, within idle to maximum thrust).
+    """
+    m = work.shape[0]
+    servo, engine = vehicle[0], vehicle[1]
+    plant = 5 + servo + engine
+    if frozen != 0:  # hands-off: the commands held, the memory too; the line holds the hand
+        for j in range(plant + 2, m):
+            work[j] = held_e
+        return held_e, held_p
+    # the loop state: deviations from the trim, then the pilot's memory; airspeed and altitude
+    # errors beyond their limits count as at the limits (TECS's climb-rate and speed-rate
+    # limits), and do not wind the integrators
+    speed_error = z[0] - references[1]
+    height_error = z[4] - (references[2] + references[11] * time_s)
+    work[0] = min(max(speed_error, -references[9]), references[9])
+    work[1] = z[1] - references[5]
+    work[2] = z[2] - references[0]
+    work[3] = z[3]
+    work[4] = min(max(height_error, -references[8]), references[8])
+    column = 5
+    if servo:
+        work[column] = z[6] - references[6]
+        column += 1
+    if engine:
+        work[column] = z[7] - references[7]
+    u_e = 0.0
+    u_p = 0.0
+    if not crossover:
+        for j in range(m):
+            u_e -= gains[0, j] * work[j]
+            u_p -= gains[1, j] * work[j]
+    else:
+        target = 0.0
+        for j in range(m):
+            target -= outer[0, j] * work[j]
+            u_p -= outer[1, j] * work[j]
+        output = gains[0, 0] * (target - work[2]) + gains[0, 1] * work[3]
+        if delay > 0:
+            tail = plant + 2 + delay - 1
+            u_e = work[tail]
+            for j in range(tail, plant + 2, -1):
+                work[j] = work[j - 1]
+            work[plant + 2] = output
+        else:
+            u_e = output
+    period = references[10]
+    if work[4] == height_error:  # I_h, after the commands used it
+        work[plant] += period * work[4]
+    if work[0] == speed_error:  # I_V
+        work[plant + 1] += period * work[0]
+    low_p = -math.inf
+    high_p = math.inf
+    if not engine:  # thrust itself: between idle and maximum
+        low_p = p[P_THRUST_IDLE] - base[1]
+        high_p = p[P_THRUST_MAX] - base[1]
+    elevator = min(max(u_e, p[P_ELEVATOR_MIN] - base[0]), p[P_ELEVATOR_MAX] - base[0])
+    return elevator, min(max(u_p, low_p), high_p)
 
 
 def pilot_loop(
@@ -79,8 +196,8 @@ def pilot_loop(
         The design's gains, shape ``(2, m)`` each.
     references
         The design's references (:attr:`~gffsim.pilot.PilotDesign.references`), then the
-        altitude [m] and airspeed [m/s] error limits and the sample period [s], shape
-        ``(11,)``.
+        altitude [m] and airspeed [m/s] error limits, the sample period [s] and the trim's
+        climb rate [m/s] (the altitude reference rises at it), shape ``(12,)``.
     delay
         The delay line's length in samples.
     work
@@ -99,10 +216,6 @@ def pilot_loop(
         ``(steps, fired)`` as :func:`gffsim.integrator.path_loop` returns.
     """
     n = grid.shape[0] - 1
-    m = work.shape[0]
-    servo, engine = vehicle[0], vehicle[1]
-    plant = 5 + servo + engine
-    period = references[10]
     z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], z0[6], z0[7], z0[8])
     for j in range(_STATES):
         states[0, j] = z0[j]
@@ -113,62 +226,24 @@ def pilot_loop(
     samples = sample_step.shape[0]
     pilot_e = 0.0
     pilot_p = 0.0
-    low_e = p[P_ELEVATOR_MIN] - base[0]
-    high_e = p[P_ELEVATOR_MAX] - base[0]
-    low_p = -math.inf
-    high_p = math.inf
-    if not engine:  # thrust itself: between idle and maximum
-        low_p = p[P_THRUST_IDLE] - base[1]
-        high_p = p[P_THRUST_MAX] - base[1]
     for k in range(n):
         if sample < samples and sample_step[sample] == k:
-            if frozen[sample] == 0:
-                # the loop state: deviations from the trim, then the pilot's memory
-                # airspeed and altitude errors beyond their limits count as at the limits
-                # (TECS's climb-rate and speed-rate limits), and do not wind the integrators
-                speed_error = z[0] - references[1]
-                height_error = z[4] - references[2]
-                work[0] = min(max(speed_error, -references[9]), references[9])
-                work[1] = z[1] - references[5]
-                work[2] = z[2] - references[0]
-                work[3] = z[3]
-                work[4] = min(max(height_error, -references[8]), references[8])
-                column = 5
-                if servo:
-                    work[column] = z[6] - references[6]
-                    column += 1
-                if engine:
-                    work[column] = z[7] - references[7]
-                if not crossover:
-                    u_e = 0.0
-                    u_p = 0.0
-                    for j in range(m):
-                        u_e -= gains[0, j] * work[j]
-                        u_p -= gains[1, j] * work[j]
-                else:
-                    target = 0.0
-                    u_p = 0.0
-                    for j in range(m):
-                        target -= outer[0, j] * work[j]
-                        u_p -= outer[1, j] * work[j]
-                    output = gains[0, 0] * (target - work[2]) + gains[0, 1] * work[3]
-                    if delay > 0:
-                        tail = plant + 2 + delay - 1
-                        u_e = work[tail]
-                        for j in range(tail, plant + 2, -1):
-                            work[j] = work[j - 1]
-                        work[plant + 2] = output
-                    else:
-                        u_e = output
-                if work[4] == height_error:  # I_h, after the commands used it
-                    work[plant] += period * work[4]
-                if work[0] == speed_error:  # I_V
-                    work[plant + 1] += period * work[0]
-                pilot_e = min(max(u_e, low_e), high_e)
-                pilot_p = min(max(u_p, low_p), high_p)
-            else:  # hands-off: the commands held, the memory too; the line holds the hand
-                for j in range(plant + 2, m):
-                    work[j] = pilot_e
+            pilot_e, pilot_p = pilot_command(
+                z,
+                grid[k],
+                p,
+                base,
+                frozen[sample],
+                crossover,
+                gains,
+                outer,
+                references,
+                delay,
+                vehicle,
+                work,
+                pilot_e,
+                pilot_p,
+            )
             pilot_out[sample, 0] = pilot_e
             pilot_out[sample, 1] = pilot_p
             sample += 1
@@ -210,6 +285,238 @@ def pilot_loop(
         if fired:
             return k + 1, fired
     return n, 0
+
+
+def pilot_batch_loop(
+    params: Any,
+    z0: Any,
+    base: Any,
+    grid: Any,
+    commands: Any,
+    wind: Any,
+    windy: bool,
+    vehicle: Any,
+    ground_m: float,
+    min_airspeed_mps: float,
+    slot: Any,
+    every: int,
+    reductions: Any,
+    final: Any,
+    stop_code: Any,
+    stop_time: Any,
+    histories: Any,
+    sample_step: Any,
+    frozen: Any,
+    crossover: bool,
+    gains: Any,
+    outer: Any,
+    references: Any,
+    delay: int,
+    work: Any,
+) -> None:
+    """Fly N aircraft, each with its own pilot, in parallel over aircraft (compiled by numba).
+
+    :func:`gffsim.integrator.batch_loop` with the pilot of :func:`pilot_loop`: the same steps,
+    stops, streaming reductions and histories; the pilot's commands at each of its samples add
+    to the trim and the manoeuvre.
+
+    Parameters
+    ----------
+    params, z0, base, grid, commands, wind, windy, vehicle, ground_m, min_airspeed_mps
+        As for :func:`gffsim.integrator.batch_loop`.
+    slot, every, reductions, final, stop_code, stop_time, histories
+        As for :func:`gffsim.integrator.batch_loop`.
+    sample_step, frozen, crossover, delay
+        As for :func:`pilot_loop`, shared by all aircraft.
+    gains, outer
+        Each aircraft's gains, shape ``(N, 2, m)``.
+    references
+        Each aircraft's references, shape ``(N, 12)`` (:func:`pilot_loop`).
+    work
+        Each aircraft's loop state, shape ``(N, m)``, zero from a trim.
+    """
+    count = z0.shape[0]
+    n = grid.shape[0] - 1
+    command_sets = commands.shape[0]
+    wind_sets = max(wind.shape[0], 1)
+    servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
+    samples = sample_step.shape[0]
+    for i in prange(count):
+        p = params[i]
+        c = i % command_sets
+        w = i % wind_sets
+        z = (
+            z0[i, 0],
+            z0[i, 1],
+            z0[i, 2],
+            z0[i, 3],
+            z0[i, 4],
+            z0[i, 5],
+            z0[i, 6],
+            z0[i, 7],
+            z0[i, 8],
+        )
+        gust_u = (0.0, 0.0, 0.0)
+        gust_w = (0.0, 0.0, 0.0)
+        if windy:
+            gust_u = (wind[w, 0, 0], 0.0, 0.0)
+            gust_w = (wind[w, 0, 1], 0.0, 0.0)
+        air = flow(z, gust_u[0], gust_w[0], windy)
+        elevator_base, power_base = base[i, 0], base[i, 1]
+        pilot_e = 0.0
+        pilot_p = 0.0
+        sample = 0
+        if samples > 0 and sample_step[0] == 0:
+            pilot_e, pilot_p = pilot_command(
+                z, grid[0], p, base[i], frozen[0], crossover, gains[i], outer[i],
+                references[i], delay, vehicle, work[i], pilot_e, pilot_p,
+            )  # fmt: skip
+            sample = 1
+        density = local_density(z[4])
+        k1, loads = vehicle_rates_loads(
+            z,
+            air,
+            elevator_base + pilot_e + commands[c, 0, 0, 0],
+            power_base + pilot_p + commands[c, 0, 0, 1],
+            density[0],
+            servo,
+            engine,
+            burn,
+            p,
+        )
+        y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
+        high = y
+        low = y
+        row = slot[i]
+        if row >= 0:
+            for j in range(_OUTPUTS):
+                histories[row, 0, j] = y[j]
+        code = 0
+        t_stop = grid[n]
+        for k in range(n):
+            step = grid[k + 1] - grid[k]
+            elevator = (
+                elevator_base + pilot_e + commands[c, k, 0, 0],
+                elevator_base + pilot_e + commands[c, k, 1, 0],
+                elevator_base + pilot_e + commands[c, k, 2, 0],
+            )
+            power = (
+                power_base + pilot_p + commands[c, k, 0, 1],
+                power_base + pilot_p + commands[c, k, 1, 1],
+                power_base + pilot_p + commands[c, k, 2, 1],
+            )
+            if windy:
+                gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
+                gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
+            z_new, s1, s2, s3, s4 = rk4_step_from(
+                z, k1, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
+            )
+            total = 0.0
+            for j in range(_STATES):
+                total += z_new[j]
+            if not math.isfinite(total):
+                code = DIVERGED
+                t_stop = grid[k]
+                break
+            air = flow(z_new, gust_u[2], gust_w[2], windy)
+            margins = limit_margins(z_new, air, ground_m, min_airspeed_mps, burn, p)
+            stages = (s1, s2, s3, s4)
+            gusts = (gust_u[0], gust_u[2], gust_w[0], gust_w[2])
+            share = 1.0
+            for j in range(_LIMITS):
+                if margins[j] <= 0.0:
+                    share_j = _stop_share(
+                        j, z, stages, step, gusts, windy, ground_m, min_airspeed_mps, burn, p
+                    )
+                    if code == 0 or share_j < share:
+                        code = j + 1
+                        share = share_j
+            elevator_end, power_end = elevator[2], power[2]
+            if code != 0:  # the flight ends inside the step: the state there
+                t_stop = grid[k] + share * step
+                z_new = _along(z, s1, s2, s3, s4, step, share)
+                gust_at_stop = _between3(gust_u[0], gust_u[2], share)
+                air = flow(z_new, gust_at_stop, _between3(gust_w[0], gust_w[2], share), windy)
+            elif k + 1 < n:  # the next step's first inputs, after the pilot's sample there
+                if sample < samples and sample_step[sample] == k + 1:
+                    pilot_e, pilot_p = pilot_command(
+                        z_new, grid[k + 1], p, base[i], frozen[sample], crossover, gains[i],
+                        outer[i], references[i], delay, vehicle, work[i], pilot_e, pilot_p,
+                    )  # fmt: skip
+                    sample += 1
+                elevator_end = elevator_base + pilot_e + commands[c, k + 1, 0, 0]
+                power_end = power_base + pilot_p + commands[c, k + 1, 0, 1]
+            z = z_new
+            density = local_density(z[4])
+            k1, loads = vehicle_rates_loads(
+                z, air, elevator_end, power_end, density[0], servo, engine, burn, p
+            )
+            y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
+            high, low = _extremes(high, low, y)
+            if code != 0:
+                break
+            if row >= 0 and (k + 1) % every == 0:
+                for j in range(_OUTPUTS):
+                    histories[row, (k + 1) // every, j] = y[j]
+        for j in range(_OUTPUTS):
+            reductions[i, j] = high[j]
+            reductions[i, _OUTPUTS + j] = low[j]
+        for j in range(_STATES):
+            final[i, j] = z[j]
+        stop_code[i] = code
+        stop_time[i] = t_stop
+
+
+def loop_references(design: Any) -> NDArray[np.float64]:
+    """The ``references`` of :func:`pilot_loop` for a design, shape ``(12,)``.
+
+    Parameters
+    ----------
+    design
+        The :class:`~gffsim.pilot.PilotDesign`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Its references, error limits [m, m/s], sample period [s] and climb rate [m/s].
+    """
+    return np.array(
+        (
+            *design.references,
+            design.altitude_error_limit_m,
+            design.airspeed_error_limit_mps,
+            design.period_s,
+            design.climb_rate_mps,
+        ),
+        dtype=float,
+    )
+
+
+def hands_off_samples(
+    signals: Sequence[Any], sample_times_s: NDArray[np.float64], hands_off_s: float
+) -> NDArray[np.int64]:
+    """1 at the pilot's samples inside the manoeuvre's window, else 0: from the first switch
+    of the manoeuvre's signals to ``hands_off_s`` after the last.
+
+    Parameters
+    ----------
+    signals
+        The manoeuvre's inputs (:mod:`gffsim.inputs`); zero signals do not count.
+    sample_times_s
+        The pilot's sample times [s].
+    hands_off_s
+        How long the pilot stays hands-off after the last switch [s].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``frozen`` of :func:`pilot_loop`, shape ``(J,)``.
+    """
+    switches = [float(t) for s in signals if not s.is_zero for t in s.breakpoints_s]
+    if not switches:
+        return np.zeros(sample_times_s.size, dtype=np.int64)
+    start, end = min(switches), max(switches) + hands_off_s
+    return ((sample_times_s >= start) & (sample_times_s < end)).astype(np.int64)
 
 
 def fly_piloted(
@@ -276,15 +583,7 @@ def fly_piloted(
         design.pilot.kind == "crossover",
         np.ascontiguousarray(design.gains, dtype=float),
         np.ascontiguousarray(design.outer, dtype=float),
-        np.array(
-            (
-                *design.references,
-                design.altitude_error_limit_m,
-                design.airspeed_error_limit_mps,
-                design.period_s,
-            ),
-            dtype=float,
-        ),
+        loop_references(design),
         int(design.pilot.delay_samples),
         np.zeros(design.gains.shape[1]),
         states,
