@@ -410,3 +410,32 @@ def test_linearisation_sees_the_tables_local_slope(linear, stalling):
     z_alpha = a.index("alpha_rad")
     # the slopes differ: Z_alpha / V is -2.92 /s with the table, -2.44 /s with C_L_alpha = 2.86
     assert a.A[z_alpha, z_alpha] < own.A[z_alpha, z_alpha] - 0.4
+
+
+def test_simulates_step_cap_sees_a_steeper_lift_table(linear):
+    # a straight C_L table of slope 6 /rad (PCHIP reproduces it, so its steepest slope is 6):
+    # simulate's fastest rate must be that of the linear aircraft whose C_L_alpha is 6, not
+    # the file's 2.86 (which would step the table's aircraft too coarsely)
+    from gffsim.simulate import _fastest_time_constant
+    from gffsim.vehicle import FlightTestSetup
+
+    steep = AeroTables(tuple(ALPHA_RAD), lift=tuple(-0.01 + 6.0 * ALPHA_RAD))
+    x0 = np.array([12.0, 0.1, 0.1, 0.0, 100.0, 0.0])  # slow: Z_alpha / V is the fastest rate
+    setup = FlightTestSetup()
+    got = _fastest_time_constant(with_tables(linear, steep), setup, x0)[0]
+    want = _fastest_time_constant(linear.replace(cl_alpha_per_rad=6.0), setup, x0)[0]
+    assert got == pytest.approx(want, rel=1e-8)
+    assert got < 0.9 * _fastest_time_constant(linear, setup, x0)[0]
+
+
+def test_the_envelope_command_prints_the_stall_speed_by_hand(stalling, tmp_path, capsys):
+    from gffsim.aircraft import write_aircraft
+    from gffsim.cli import main
+
+    path = write_aircraft(stalling, tmp_path / "stall.toml")
+    assert main(["envelope", "--aircraft", str(path), "--altitude", "0"]) == 0
+    out = capsys.readouterr().out
+    rho = isa(0.0).density_kgpm3
+    v_s = math.sqrt(2 * stalling.mass_kg * GRAVITY_MPS2 / (rho * stalling.wing_area_m2 * CL_MAX))
+    assert f"C_L,max = {CL_MAX:.4g} at alpha = 18.00 deg" in out
+    assert f"0 m: 1-g stall speed V_s = {v_s:.2f} m/s" in out

@@ -1219,6 +1219,13 @@ def envelope_command(
         if png_out is not None:
             envelope.plot(staged(png_out))
     Console().print(table)
+    if envelope.stall_text():
+        click.echo(envelope.stall_text())
+        for env in envelope.altitudes:
+            if env.stall_speed_mps is not None:
+                click.echo(
+                    f"  {env.altitude_m:g} m: 1-g stall speed V_s = {env.stall_speed_mps:.2f} m/s"
+                )
     for path in plan.written:
         click.echo(f"wrote {path}")
 

@@ -61,8 +61,15 @@ from scipy.integrate import solve_ivp
 
 from gffsim.aircraft.model import Aircraft
 from gffsim.atmosphere import density_kgpm3
-from gffsim.dynamics.kernel import ALPHA_TOLERANCE_RAD, GROUND_TOLERANCE_M, air_relative
+from gffsim.dynamics.kernel import (
+    ALPHA_TOLERANCE_RAD,
+    GROUND_TOLERANCE_M,
+    P_TABLES,
+    air_relative,
+    kernel_parameters,
+)
 from gffsim.dynamics.longitudinal import INPUT_NAMES, STATE_NAMES, Input, State, kernel_row
+from gffsim.dynamics.tables import steepest
 from gffsim.errors import InputError, NoSolutionError, shown
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
 from gffsim.integrator import SERVO_STEP_LAGS, step_grid
@@ -1319,12 +1326,18 @@ def _fastest_time_constant(
     with np.errstate(all="ignore"):
         q_bar_s = 0.5 * float(density_kgpm3(height)) * speed**2 * aircraft.wing_area_m2
         a = aircraft.aero
+        cm_alpha, cl_alpha, cd = abs(a.cm_alpha_per_rad), abs(a.cl_alpha_per_rad), a.cd0
+        if aircraft.aero_tables is not None:  # the steepest the tables get, as simulate_batch
+            lift, drag, moment = steepest(kernel_parameters(aircraft)[0, P_TABLES:])
+            cl_alpha = cl_alpha if lift is None else lift
+            cd = cd if drag is None else drag
+            cm_alpha = cm_alpha if moment is None else moment
         chord, inertia, mass = aircraft.mean_chord_m, aircraft.inertia_yy_kgm2, aircraft.mass_kg
         rates = (
             q_bar_s * chord**2 * abs(a.cm_q_per_rad) / (2 * speed * inertia),  # M_q
-            math.sqrt(q_bar_s * chord * abs(a.cm_alpha_per_rad) / inertia),  # sqrt(M_alpha)
-            q_bar_s * abs(a.cl_alpha_per_rad) / (mass * speed),  # Z_alpha / V
-            2 * q_bar_s * a.cd0 / (mass * speed),  # X_V
+            math.sqrt(q_bar_s * chord * cm_alpha / inertia),  # sqrt(M_alpha)
+            q_bar_s * cl_alpha / (mass * speed),  # Z_alpha / V
+            2 * q_bar_s * cd / (mass * speed),  # X_V
         )
     fastest = max(rates)
     candidates = [
