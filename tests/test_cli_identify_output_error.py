@@ -239,3 +239,25 @@ def test_simulate_to_bin_to_identify_gives_the_csv_paths_estimates_to_1e9(capsys
         assert found[".bin"].parameters[name].value == pytest.approx(
             found[".csv"].parameters[name].value, abs=1e-9
         ), name
+
+
+def test_with_a_lift_table_the_json_says_the_table_is_held(capsys, csv_path, tmp_path):
+    # the flight's lift is the straight line of gff14's own C_L0 and C_L_alpha, tabulated: what
+    # is held is the table (flown as given) and the coefficients that still act, not C_L_alpha
+    from gffsim.aircraft import AeroTables, write_aircraft
+
+    base = gffsim.load_aircraft("gff14")
+    d = base.aero
+    alpha = np.radians(np.arange(-10.0, 31.0, 2.0))
+    tabulated = base.replace(
+        aero_tables=AeroTables(tuple(alpha), lift=tuple(d.cl0 + d.cl_alpha_per_rad * alpha))
+    )
+    model = write_aircraft(tabulated, tmp_path / "lift_table.toml")
+    code, out, err = run(
+        capsys, csv_path, "--aircraft", model, "--estimate", "Cm_q_per_rad,Cm_delta_e_per_rad",
+        "--json",
+    )  # fmt: skip
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["tables_held"] == ["lift"]
+    assert summary["held_fixed"] == ["CD0", "oswald_efficiency", "Cm0", "Cm_alpha_per_rad"]

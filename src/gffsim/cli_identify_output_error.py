@@ -82,6 +82,7 @@ def _number(text: str) -> float | None:
 
 
 def _summary(fit: AircraftIdentification, files: dict[str, str]) -> dict[str, Any]:
+    from gffsim.identification.aircraft_model import AERODYNAMIC
     from gffsim.parameters import acting
 
     result, model = fit.result, fit.model
@@ -101,23 +102,7 @@ def _summary(fit: AircraftIdentification, files: dict[str, str]) -> dict[str, An
         "iterations": int(result.iterations),
         "method": "output-error maximum likelihood (Gauss-Newton, R by relaxation)",
         "aircraft": model.aircraft.name,
-        "held_fixed": [
-            n
-            for n in acting(
-                (
-                    "CD0",
-                    "oswald_efficiency",
-                    "CL0",
-                    "CL_alpha_per_rad",
-                    "Cm0",
-                    "Cm_alpha_per_rad",
-                    "Cm_q_per_rad",
-                    "Cm_delta_e_per_rad",
-                ),
-                model.aircraft,
-            )
-            if n not in result.names
-        ],
+        "held_fixed": [n for n in acting(AERODYNAMIC, model.aircraft) if n not in result.names],
         "tables_held": list(
             () if model.aircraft.aero_tables is None else model.aircraft.aero_tables.axes
         ),

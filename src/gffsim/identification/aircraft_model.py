@@ -52,6 +52,7 @@ if TYPE_CHECKING:  # annotations only
     from gffsim.parameters import ParameterSet
 
 __all__ = [
+    "AERODYNAMIC",
     "AIRCRAFT_OUTPUTS",
     "ESTIMABLE",
     "AircraftIdentification",
@@ -60,7 +61,7 @@ __all__ = [
     "identify_aircraft",
 ]
 
-ESTIMABLE: tuple[str, ...] = (
+AERODYNAMIC: tuple[str, ...] = (
     "CD0",
     "oswald_efficiency",
     "CL0",
@@ -69,8 +70,9 @@ ESTIMABLE: tuple[str, ...] = (
     "Cm_alpha_per_rad",
     "Cm_q_per_rad",
     "Cm_delta_e_per_rad",
-    "thrust_N",
 )
+"""The model file's aerodynamic coefficients (``[aerodynamics]``), in file order."""
+ESTIMABLE: tuple[str, ...] = (*AERODYNAMIC, "thrust_N")
 """The names ``estimate`` accepts: the model file's aerodynamic coefficients, and a constant
 thrust [N] for a log without a thrust channel."""
 
