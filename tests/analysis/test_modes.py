@@ -188,3 +188,29 @@ def test_statically_unstable_aircraft_short_period_diverges(gff14):
     _, rows = analysis.summary_rows()
     assert rows[0][1:] == ("-", "-", "-", f"doubles in {math.log(2) / roots[1]:.2f}")
     assert "nan" not in repr(analysis) and "0.0000" not in repr(analysis)
+
+
+def test_a_statically_unstable_table_splits_into_real_short_period_roots_and_a_phugoid_pair():
+    # a C_m table of slope +0.012 /rad (statically unstable) at 25 m/s: A has two real roots
+    # (one divergent) and a complex pair; a complex root goes with its conjugate, so the short
+    # period is the real pair (it leans to alpha and q) and the phugoid the complex pair
+    import gffsim
+    from gffsim.aircraft import AeroTables
+    from gffsim.analysis.linearize import linearize
+
+    base = gffsim.load_aircraft("gff14")
+    alpha = np.radians(np.arange(-10.0, 31.0, 2.0))
+    unstable = base.replace(
+        aero_tables=AeroTables(tuple(alpha), pitching_moment=tuple(base.aero.cm0 + 0.012 * alpha)),
+        alpha_min_rad=base.alpha_min_rad,
+        alpha_max_rad=base.alpha_max_rad,
+    )
+    model = linearize(unstable, gffsim.trim(unstable, 25.0, 0.0))
+    result = modal_analysis(model)
+    roots = np.linalg.eigvals(result.model.A)
+    short, slow = np.array(result.short_period.roots), np.array(result.phugoid.roots)
+    assert np.all(short.imag == 0) and short.real.max() > 0  # aperiodic, one root divergent
+    assert slow[0] == pytest.approx(np.conj(slow[1]), abs=1e-12) and slow[0].imag != 0
+    height = np.array([r.roots[0] for r in result.others])
+    found = np.sort_complex(np.concatenate([short, slow, height]))
+    np.testing.assert_allclose(found, np.sort_complex(roots), atol=1e-9)

@@ -11,6 +11,7 @@ complex pair (oscillatory) or two real roots (overdamped).
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -269,6 +270,44 @@ def _participation(vectors: NDArray[np.complex128]) -> NDArray[np.float64]:
     return p / p.sum(axis=0, keepdims=True)
 
 
+def _split_pairs(
+    eigenvalues: NDArray[np.complex128], indices: list[int], lean: NDArray[np.float64]
+) -> tuple[list[int] | None, list[int] | None]:
+    """The four longitudinal roots as a short period and a phugoid of two roots each.
+
+    A complex root goes with its conjugate; two real roots may make a mode (an aperiodic short
+    period, as a statically unstable aircraft has). Of the splits that keep every complex pair
+    together, the short period is the one that leans most to alpha and q (``lean``, the
+    short-period share of a root's participation less its phugoid share).
+    """
+    units: list[list[int]] = []
+    for i in indices:
+        if any(i in unit for unit in units):
+            continue
+        root = eigenvalues[i]
+        if root.imag == 0:
+            units.append([i])
+            continue
+        partner = [
+            j
+            for j in indices
+            if j != i and abs(eigenvalues[j] - np.conj(root)) <= 1e-9 * (1 + abs(root))
+        ]
+        if not partner:
+            return None, None
+        units.append([i, partner[0]])
+    best: tuple[float, list[int]] | None = None
+    for size in (1, 2):
+        for chosen in itertools.combinations(units, size):
+            roots = [i for unit in chosen for i in unit]
+            if len(roots) == 2 and (best is None or lean[roots].sum() > best[0]):
+                best = (float(lean[roots].sum()), roots)
+    if best is None:
+        return None, None
+    short = best[1]
+    return short, [i for i in indices if i not in short]
+
+
 def _lanchester(model: LinearModel) -> Mode:
     """Lanchester's phugoid (e.g. Etkin & Reid, *Dynamics of Flight*, 3rd ed., §6.3)."""
     trim = model.trim
@@ -329,15 +368,12 @@ def modal_analysis(model: LinearModel) -> ModalAnalysis:
         raise NoSolutionError(
             f"expected four short-period and phugoid roots, found {len(longitudinal)}"
         )
-    ranked = sorted(longitudinal, key=lambda i: share["ph"][i] - share["sp"][i])
-    short, slow = ranked[:2], ranked[2:]
-    for pair in (short, slow):
-        a, b = eigenvalues[pair[0]], eigenvalues[pair[1]]
-        if (a.imag != 0 or b.imag != 0) and abs(a - np.conj(b)) > 1e-9 * (1 + abs(a)):
-            raise NoSolutionError(
-                "the short-period and phugoid roots could not be separated: a complex pair "
-                "is split between them"
-            )
+    short, slow = _split_pairs(eigenvalues, longitudinal, share["sp"] - share["ph"])
+    if short is None or slow is None:
+        raise NoSolutionError(
+            "the short-period and phugoid roots could not be separated: a complex pair "
+            "is split between them"
+        )
 
     def mode(name: str, indices: list[int]) -> Mode:
         columns = participation[:, indices].sum(axis=1) / len(indices)
