@@ -72,7 +72,7 @@ def test_tables_round_trip_through_a_written_file(tmp_path: Path):
         ({"CL": [0.0] * 8 + [12.0]}, r"12 is outside the plausible range -10 to 10"),
         ({"elevator_deg": [-25.0, 25.0]}, r"elevator_deg and Cm_elevator go together"),
         (
-            {"elevator_deg": [-10.0, 10.0], "Cm_elevator": [[0.0, 0.0]] * 9},
+            {"elevator_deg": [-10.0, 10.0], "Cm_elevator": [[0.1, -0.1]] * 9},
             r"elevator_deg \(-10 to 10 deg\) must cover the elevator limits \(-25 to 25 deg\)",
         ),
         (
@@ -82,6 +82,11 @@ def test_tables_round_trip_through_a_written_file(tmp_path: Path):
         (
             {"elevator_deg": [-25.0, 25.0], "Cm_elevator": [[0.0, 0.0]] * 8 + [[0.0]]},
             r"Cm_elevator row 9 has 1 values, elevator_deg has 2",
+        ),
+        (  # an elevator without effect, as Cm_delta_e_per_rad = 0 is refused
+            {"elevator_deg": [-25.0, 25.0], "Cm_elevator": [[0.01, 0.01]] * 9},
+            r"Cm_elevator row 1 \(alpha -10 deg\) changes C_m by 0 per rad over the elevator "
+            r"range: the elevator must act \(at least 0\.001 1/rad\)",
         ),
         (
             {"alpha_deg": [-2.0, 0.0, 5.0, 10.0, 15.0, 18.0, 22.0, 25.0, 30.0]},
@@ -101,6 +106,7 @@ def test_tables_round_trip_through_a_written_file(tmp_path: Path):
         "elevator-range",
         "both-moments",
         "ragged",
+        "no-elevator-power",
         "alpha-range",
     ],
 )

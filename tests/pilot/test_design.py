@@ -183,6 +183,10 @@ def test_crossover_pilot_closes_at_the_crossover_frequency_with_its_delay(
         ({"kind": "robot"}, "pilot kind 'robot'"),
         ({"kind": CROSSOVER, "delay_s": 0.21}, "not a whole number of samples"),
         ({"hands_off_s": -1.0}, "hands_off_s"),
+        (  # 6 rad/s x 0.4 s = 137.5 deg of lag: no phase margin left
+            {"kind": CROSSOVER, "bandwidth_radps": 6.0, "delay_s": 0.4},
+            "= 137.5 deg leaves the crossover pilot no phase margin",
+        ),
     ],
 )
 def test_bad_pilot_is_one_line(kwargs: dict[str, object], words: str) -> None:
@@ -219,3 +223,13 @@ def test_crossover_closed_loop_is_that_of_the_nonlinear_flight(
     predicted = np.linalg.eigvals(design.closed_loop)
     for z in predicted[np.abs(predicted) > 0.5]:  # the airframe's and the loops' poles
         assert np.min(np.abs(measured - z)) < 1e-6, z
+
+
+def test_a_crossover_pilot_without_elevator_power_is_no_solution(
+    gff14: Aircraft, trim_40mps: TrimResult
+) -> None:
+    from gffsim.errors import NoSolutionError
+
+    limp = dataclasses.replace(gff14, aero=dataclasses.replace(gff14.aero, cm_delta_e_per_rad=0.0))
+    with pytest.raises(NoSolutionError, match="the elevator does not move the pitch attitude"):
+        design_pilot(limp, trim_40mps, Pilot(CROSSOVER))

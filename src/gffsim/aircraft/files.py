@@ -230,6 +230,15 @@ class _TablesSection(_Section):
                         f"Cm_elevator row {k} has {len(row)} values, elevator_deg has "
                         f"{len(self.elevator_deg)}; give one per elevator"
                     )
+            span_rad = math.radians(self.elevator_deg[-1] - self.elevator_deg[0])
+            for k, row in enumerate(self.Cm_elevator, start=1):  # as Cm_delta_e_per_rad's rule
+                power = (row[-1] - row[0]) / span_rad
+                if abs(power) < ELEVATOR_POWER_MIN_PER_RAD:
+                    raise ValueError(
+                        f"Cm_elevator row {k} (alpha {self.alpha_deg[k - 1]:g} deg) changes C_m "
+                        f"by {power:.3g} per rad over the elevator range: the elevator must act "
+                        f"(at least {ELEVATOR_POWER_MIN_PER_RAD:g} 1/rad)"
+                    )
         if all(getattr(self, n) is None for n in (*_TABLE_COEFFICIENTS, "Cm_elevator")):
             raise ValueError("give at least one of CL, CD, Cm and Cm_elevator")
         return self

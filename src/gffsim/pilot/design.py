@@ -132,6 +132,13 @@ class Pilot:
         if not (math.isfinite(self.hands_off_s) and self.hands_off_s >= 0):
             raise InputError(f"pilot hands_off_s = {self.hands_off_s:g} must be 0 or more")
         samples = self.delay_s * self.rate_hz
+        lag_deg = math.degrees(self.bandwidth * self.delay_s)
+        if self.kind == CROSSOVER and lag_deg >= 90.0:  # McRuer: phase margin 90 - omega_c tau
+            raise InputError(
+                f"pilot bandwidth_radps x delay_s (--pilot-bandwidth x --pilot-delay) = "
+                f"{self.bandwidth:g} rad/s x {self.delay_s:g} s = {lag_deg:.1f} deg leaves the "
+                "crossover pilot no phase margin (90 deg - omega_c tau); lower either"
+            )
         if self.kind == CROSSOVER and abs(samples - round(samples)) > 1e-9:
             raise InputError(
                 f"pilot delay_s = {self.delay_s:g} s is not a whole number of samples at "
@@ -405,7 +412,16 @@ def _crossover_gains(
     w = _response(phi, gamma[:, 0], c, complex(np.exp(1j * omega * period_s)))
     target = 1j * np.exp(-1j * omega * delay_s)
     rows = np.array([[w[0].real, w[1].real], [w[0].imag, w[1].imag]])
-    return np.asarray(np.linalg.solve(rows, np.array([target.real, target.imag])), dtype=float)
+    try:
+        gains = np.linalg.solve(rows, np.array([target.real, target.imag]))
+    except np.linalg.LinAlgError:
+        raise NoSolutionError(
+            "the crossover pilot cannot be designed at this trim: the elevator does not move "
+            "the pitch attitude at the crossover frequency (an elevator without effect)"
+        ) from None
+    if not np.all(np.isfinite(gains)):
+        raise NoSolutionError("the crossover pilot's gains at this trim are not finite")
+    return np.asarray(gains, dtype=float)
 
 
 def _regulator(
