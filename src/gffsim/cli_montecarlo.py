@@ -750,9 +750,10 @@ def montecarlo(
         if covariance_path is not None:
             spread_names.append("a covariance")
         dispersed = f", dispersed: {', '.join(spread_names)}" if spread_names else ""
+        flown_by = "" if pilot_spec is None else f"\nflown by the {pilot_spec.describe()}"
         title = (
             f"{shown(model.name)}, {runs:,} runs from {airspeed_mps:g} m/s, {altitude_m:g} m "
-            f"(nominal){dispersed}"
+            f"(nominal){dispersed}{flown_by}"
         )
         if "histograms" in figures:
             plot_histograms(columns, path=staged(figures["histograms"]), title=title)

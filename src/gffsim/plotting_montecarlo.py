@@ -284,5 +284,5 @@ def plot_fan(
     words = (
         f"{runs.size:,} saved histories; bands over the runs still flying, while {enough:,} or more"
     )
-    figure.suptitle(f"{title}: {words}" if title else words)
+    figure.suptitle(f"{title}\n{words}" if title else words)  # two lines: it fits the width
     return _finish(figure, path)
