@@ -287,3 +287,57 @@ def test_export_without_name_takes_the_file_stem_or_asks_for_one(capsys, tmp_pat
     assert code == 2 and out == "" and len(err.splitlines()) == 1
     assert "its name cannot be the aircraft's name" in err and "give --name" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["club-jet.toml"]
+
+
+def _tables_file(path: Path) -> dict:
+    """gff14 with a 17-alpha C_L table, a 17 x 5 C_m(alpha, elevator) table and a 9-point
+    elevator calibration, written to ``path``; returns the file's TOML tables."""
+    alpha_deg = [-5.0 + 1.5 * k for k in range(17)]  # -5 to 19 deg
+    lift = [round(-0.01 + 0.05 * a - 0.0012 * a * a, 6) for a in alpha_deg]
+    elevator_deg = [-25.0, -12.5, 0.0, 12.5, 25.0]
+    moment = [[round(0.0424 - 0.0002 * a - 0.005 * e, 6) for e in elevator_deg] for a in alpha_deg]
+    pwm = [1100.0 + 100.0 * k for k in range(9)]
+    deflection = [-25.0 + 6.25 * k for k in range(9)]
+    text = (
+        SHIPPED["gff14"]
+        .read_text("utf-8")
+        .replace("pwm_us = [1100.0, 1500.0, 1900.0]", f"pwm_us = {pwm}")
+        .replace("deflection_deg = [-25.0, 0.0, 25.0]", f"deflection_deg = {deflection}")
+        .replace(
+            "[sources]\n",
+            f"[aerodynamics.tables]\nalpha_deg = {alpha_deg}\nCL = {lift}\n"
+            f"elevator_deg = {elevator_deg}\nCm_elevator = {moment}\n\n[sources]\n",
+        )
+    )
+    path.write_text(text, "utf-8")
+    return tomllib.loads(text)
+
+
+def test_show_keeps_every_field_name_of_a_tables_file_readable_at_80_columns(
+    capsys, tmp_path, monkeypatch
+):
+    monkeypatch.setenv("COLUMNS", "80")
+    data = _tables_file(tmp_path / "tabled.toml")
+    code, out, err = run(capsys, "aircraft", "show", str(tmp_path / "tabled.toml"))
+    assert code == 0 and err == ""
+    lines = out.splitlines()
+    assert max(len(line.rstrip()) for line in lines) <= 80
+    names = {line.split()[0] for line in lines if line and not line.startswith(" ")}
+    for dotted in _file_values(data):  # every field name whole, at the start of its line
+        table, key = dotted.rsplit(".", 1)
+        assert key in names and f"[{table}]" in names, dotted
+    rows = {}
+    for line in lines:
+        cells = re.split(r"\s{2,}", line.strip())
+        if not line.startswith(" ") and len(cells) >= 2:
+            rows.setdefault(cells[0], cells[1])
+    # the summaries, read off the lists written above: count, lowest and highest, unit
+    assert rows["alpha_deg"] == "17 values, -5 to 19 deg"
+    # C_L = -0.01 + 0.05 a - 0.0012 a^2 rises up to a = 20.8 deg: -0.29 at -5, 0.5068 at 19
+    assert rows["CL"] == "17 values, -0.29 to 0.507"
+    assert rows["elevator_deg"] == "[-25.0, -12.5, 0.0, 12.5, 25.0]"  # short: shown whole
+    # C_m falls with alpha and elevator: (-5, -25 deg) 0.0424 + 0.001 + 0.125 = 0.1684,
+    # (19, +25 deg) 0.0424 - 0.0038 - 0.125 = -0.0864
+    assert rows["Cm_elevator"] == "17 rows x 5, -0.0864 to 0.168"
+    assert rows["pwm_us"] == "9 values, 1100 to 1900 us"
+    assert rows["deflection_deg"] == "9 values, -25 to 25 deg"

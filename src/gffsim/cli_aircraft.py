@@ -59,6 +59,35 @@ def _value(data: dict[str, Any], dotted: str) -> Any:
     return node
 
 
+_WHOLE_LIST_CHARACTERS = 32
+"""A list whose text is longer than this is shown as a summary (count and extent)."""
+_LIST_UNIT_SUFFIXES = {"_deg": "deg", "_us": "us"}
+
+
+def _list_summary(dotted: str, value: list[Any]) -> str:
+    """A list field as ``show`` prints it: whole when short, else its size and extent.
+
+    ``[1100.0, 1500.0, 1900.0]`` stays as it is; a wind-tunnel table of 17 alphas becomes
+    ``17 values, -0.00164 to 16.2 deg`` and a C_m(alpha, elevator) table ``17 rows x 5,
+    -0.1 to 0.08``, so that the field names keep their column at 80 characters.
+    """
+    text = str(value)
+    if len(text) <= _WHOLE_LIST_CHARACTERS:
+        return text
+    rows = [row for row in value if isinstance(row, list)]
+    numbers = [v for row in (rows or [value]) for v in row if isinstance(v, int | float)]
+    size = f"{len(value)} rows x {len(rows[0])}" if rows else f"{len(value)} values"
+    if not numbers:
+        return size
+    unit = next((u for end, u in _LIST_UNIT_SUFFIXES.items() if dotted.endswith(end)), "")
+    return f"{size}, {_compact(min(numbers))} to {_compact(max(numbers))} {unit}".strip()
+
+
+def _compact(value: float) -> str:
+    """Three significant digits, whole numbers from 100 on (``1100``, not ``1.1e+03``)."""
+    return f"{value:.0f}" if 100 <= abs(value) < 1e7 else f"{value:.3g}"
+
+
 def parameter_rows(data: dict[str, Any]) -> list[dict[str, str]]:
     """The rows of ``gffsim aircraft show``: every field present in a validated model file.
 
@@ -71,9 +100,10 @@ def parameter_rows(data: dict[str, Any]) -> list[dict[str, str]]:
     -------
     list of dict
         One dict per field, in file order, with keys ``field`` (``"mass.mass_kg"``), ``value``
-        (as in the file: degrees for ``_deg`` fields), ``unit``, ``range`` (the plausible range
-        in the field's unit, empty for text) and ``source`` (from ``[sources]``, empty when the
-        file gives none).
+        (as in the file: degrees for ``_deg`` fields; a long list, such as a wind-tunnel table,
+        as its size and extent: ``17 values, -0.00164 to 16.2 deg``, ``17 rows x 5, -0.1 to
+        0.08``), ``unit``, ``range`` (the plausible range in the field's unit, empty for text
+        and lists) and ``source`` (from ``[sources]``, empty when the file gives none).
     """
     sources = data.get("sources", {})
     rows = []
@@ -83,10 +113,14 @@ def parameter_rows(data: dict[str, Any]) -> list[dict[str, str]]:
         if value is None or dotted == "sources":
             continue
         table = dotted.rsplit(".", 1)[0]
+        if isinstance(value, list):
+            text = _list_summary(dotted, value)
+        else:
+            text = f"{value:.6g}" if isinstance(value, int | float) else str(value)
         rows.append(
             {
                 "field": dotted,
-                "value": f"{value:.6g}" if isinstance(value, int | float) else str(value),
+                "value": text,
                 "unit": bounds.unit if bounds else "",
                 "range": bounds.text(unit=False) if bounds else "",
                 "source": sources.get(dotted, sources.get(table, "")),
@@ -115,15 +149,21 @@ def show(name_or_path: str) -> None:
     console = Console(highlight=False)
     console.print(f"[bold]{escape(shown(plane.name))}[/bold]: {escape(shown(plane.description))}")
     console.print(escape(f"from {origin}; angles in degrees, derivatives per radian"))
+    rows = [row for row in parameter_rows(data) if not row["field"].startswith("aircraft.")]
+    # the field names keep their width (the sources wrap under them, a long range at its
+    # spaces); a value, a list's summary included, stays on one line
+    names = [len(row["field"].rsplit(".", 1)[1]) for row in rows]
+    names += [len(f"[{row['field'].rsplit('.', 1)[0]}]") for row in rows]
+    values = max(len(f"{row['value']} {row['unit']}".strip()) for row in rows)
+    ranges = max(len(row["range"]) for row in rows)
+    spare = console.width - values - ranges - 6  # a separator and two pads between columns
     table = Table(box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False)
-    table.add_column("field and its source", overflow="fold")
+    table.add_column("field and its source", overflow="fold", width=max(*names, spare))
     table.add_column("value", no_wrap=True)
-    table.add_column("plausible range", no_wrap=True)
+    table.add_column("plausible range", overflow="fold")
     current = ""
-    for row in parameter_rows(data):
+    for row in rows:  # name and description head the table
         section, key = row["field"].rsplit(".", 1)
-        if section == "aircraft":
-            continue  # name and description head the table
         if section != current:
             table.add_row(f"[bold]\\[{escape(section)}][/bold]", "", "")
             current = section
