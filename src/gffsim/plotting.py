@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from gffsim.aero import max_lift
 from gffsim.fileio import atomic_path
 
 if TYPE_CHECKING:
@@ -275,6 +276,11 @@ def plot_envelope(envelope: TrimEnvelope, *, path: str | Path | None = None) -> 
         )
         axes[1, 2].plot(speed, env.phugoid_zeta, color=color, ls="--", label=f"phugoid, {label}")
     axes[0, 0].axhline(deg * aircraft.alpha_max_rad, color="0.4", ls=":", label=r"$\alpha$ limit")
+    stall = max_lift(aircraft)
+    if stall is not None:  # the front side of the lift curve ends here
+        axes[0, 0].axhline(
+            deg * stall[1], color="C3", ls="--", lw=0.8, label=rf"$C_{{L,max}}$ {stall[0]:.3g}"
+        )
     axes[0, 2].axhline(aircraft.thrust_max_N, color="0.4", ls=":", label="maximum thrust")
     speed_label = "airspeed $V$ [m/s]"
     labels = (
