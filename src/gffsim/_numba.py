@@ -65,11 +65,10 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "_along", False),
     ("gffsim.integrator", "_margin_along", False),
     ("gffsim.integrator", "_stop_share", False),
+    ("gffsim.pilot.loop", "pilot_command", False),
+    ("gffsim.integrator", "_pilot_sample", False),
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
-    ("gffsim.pilot.loop", "pilot_command", False),
-    ("gffsim.pilot.loop", "pilot_loop", False),
-    ("gffsim.pilot.loop", "pilot_batch_loop", True),
 )
 
 # functions whose NumPy form is not numba's: the compiled copy is made from this twin instead;

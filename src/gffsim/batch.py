@@ -71,7 +71,9 @@ __all__ = [
     "STEP_RANGE_S",
     "STOP_REASONS",
     "BatchResult",
+    "fly_on_grid",
     "simulate_batch",
+    "turbulence_seeds",
 ]
 
 BACKENDS = ("auto", "numba", "numpy")
@@ -468,30 +470,116 @@ def simulate_batch(
     commands[0, :, :, 0] = stage_commands(elevator_signal, grid)
     commands[0, :, :, 1] = stage_commands(thrust_signal, grid)
 
-    history_points = steps // int(history_every) + 1
+    windy = turbulence is not None
+    seed_array = turbulence_seeds(seeds, count) if windy else None
+    loop = _numba.for_parameters(params).batch_loop if chosen == "numba" else batch_loop_numpy
+    return fly_on_grid(
+        loop,
+        params,
+        states,
+        base,
+        grid,
+        commands,
+        (bool(actuator), bool(engine), bool(burn_fuel)),
+        (float(min_airspeed_mps), float(ground_altitude_m)),
+        rows,
+        int(history_every),
+        (turbulence, seed_array, turbulence_ramp_s),
+    )
+
+
+def turbulence_seeds(seeds: ArrayLike | None, count: int) -> NDArray[np.int64]:
+    """The turbulence seeds of a batch, checked: one whole number of 0 or more per aircraft.
+
+    Parameters
+    ----------
+    seeds
+        The seeds given, or None.
+    count
+        The number of aircraft.
+
+    Returns
+    -------
+    numpy.ndarray
+        The seeds as int64, shape ``(count,)``.
+
+    Raises
+    ------
+    InputError
+        For no seeds, seeds that are not whole numbers or are negative, or not one per
+        aircraft.
+    """
+    if seeds is None:
+        raise InputError("turbulence needs a seed per aircraft (seeds)")
+    given = np.asarray(seeds).reshape(-1)
+    if given.size and not np.issubdtype(given.dtype, np.integer):
+        raise InputError("seeds must be whole numbers, one per aircraft")
+    seed_array = given.astype(np.int64)
+    if seed_array.size != count:
+        raise InputError(f"seeds has {seed_array.size} entries for {count} aircraft")
+    if np.any(seed_array < 0):
+        raise InputError("seeds must be 0 or more")
+    return seed_array
+
+
+def fly_on_grid(
+    loop: Any,
+    params: NDArray[np.float64],
+    z0: NDArray[np.float64],
+    base: NDArray[np.float64],
+    grid: NDArray[np.float64],
+    commands: NDArray[np.float64],
+    vehicle: tuple[bool, bool, bool],
+    limits: tuple[float, float],
+    rows: NDArray[np.int64],
+    every: int,
+    turbulence: tuple[str | None, NDArray[np.int64] | None, float],
+    pilot: tuple[Any, ...] | None = None,
+) -> BatchResult:
+    """Fly N aircraft over a grid with the engine's batch loop, in chunks, and summarise them.
+
+    Each chunk's gusts are drawn from its aircraft's seeds (:func:`gffsim.turbulence.
+    dryden_gusts`, bounded by its sample limit), so a chunk's size never changes a number.
+
+    Parameters
+    ----------
+    loop
+        :func:`gffsim.integrator.batch_loop` (its compiled copy) or
+        :func:`gffsim.integrator.batch_loop_numpy`.
+    params, z0, base, grid, commands
+        As for :func:`gffsim.integrator.batch_loop`: kernel parameters ``(N, P)``, start
+        vehicle states ``(N, 9)``, base elevator [rad] and thrust [N] or throttle ``(N, 2)``,
+        step ends [s] and the inputs on the grid.
+    vehicle
+        ``(servo, engine, burn_fuel)``.
+    limits
+        Airspeed floor [m/s] and ground altitude [m].
+    rows
+        The aircraft whose histories are kept.
+    every
+        Keep every ``every``-th grid point in the histories.
+    turbulence
+        ``(intensity or None, seeds (N,) or None, ramp [s])``.
+    pilot
+        None, or the pilots of :func:`gffsim.integrator.batch_loop` with the per-aircraft
+        entries (gains, outer, references, work) of all N aircraft.
+
+    Returns
+    -------
+    BatchResult
+    """
+    count = z0.shape[0]
+    steps = grid.size - 1
+    history_points = steps // every + 1
     slot = np.full(count, -1, dtype=np.int64)
     slot[rows] = np.arange(rows.size)
     history_store = np.full((rows.size, history_points, len(OUTPUT_NAMES)), np.nan)
-
-    windy = turbulence is not None
-    seed_array = None
-    if windy:
-        if seeds is None:
-            raise InputError("turbulence needs a seed per aircraft (seeds)")
-        given = np.asarray(seeds).reshape(-1)
-        if given.size and not np.issubdtype(given.dtype, np.integer):
-            raise InputError("seeds must be whole numbers, one per aircraft")
-        seed_array = given.astype(np.int64)
-        if seed_array.size != count:
-            raise InputError(f"seeds has {seed_array.size} entries for {count} aircraft")
-        if np.any(seed_array < 0):
-            raise InputError("seeds must be 0 or more")
-
     reductions = np.empty((count, 2 * len(OUTPUT_NAMES)))
     final = np.empty((count, VEHICLE_STATES))
     stop_code = np.empty(count, dtype=np.int64)
     stop_time = np.empty(count)
-    loop = _numba.for_parameters(params).batch_loop if chosen == "numba" else batch_loop_numpy
+    intensity, seed_array, ramp_s = turbulence
+    windy = intensity is not None
     chunk = _CHUNK
     if windy:  # the gusts of a chunk stay within the turbulence generator's bound
         from gffsim.turbulence import MAX_TURBULENCE_SAMPLES
@@ -499,32 +587,38 @@ def simulate_batch(
         chunk = max(1, min(_CHUNK, int(MAX_TURBULENCE_SAMPLES // (2 * grid.size - 1))))
     for first in range(0, count, chunk):
         part = slice(first, min(first + chunk, count))
-        if turbulence is not None and seed_array is not None:
-            wind = _gusts_on_grid(
-                grid, states[part], turbulence, seed_array[part], turbulence_ramp_s
-            )
+        if intensity is not None and seed_array is not None:
+            wind = _gusts_on_grid(grid, z0[part], intensity, seed_array[part], ramp_s)
         else:
             wind = np.empty((1, 0, 2))
-        chunk_slot = slot[part]
-        loop(
-            params[part],
-            states[part],
-            base[part],
-            grid,
-            commands,
-            wind,
-            windy,
-            (bool(actuator), bool(engine), bool(burn_fuel)),
-            float(ground_altitude_m),
-            float(min_airspeed_mps),
-            np.ascontiguousarray(chunk_slot),
-            int(history_every),
-            reductions[part],
-            final[part],
-            stop_code[part],
-            stop_time[part],
-            history_store,
-        )
+        pilots = None
+        if pilot is not None:  # the per-aircraft entries of this chunk
+            sample_step, frozen, crossover, gains, outer, references, delay, work = pilot
+            pilots = (
+                sample_step, frozen, crossover, gains[part], outer[part], references[part],
+                delay, work[part],
+            )  # fmt: skip
+        with np.errstate(all="ignore"):  # a run that diverges is a stop code, not a warning
+            loop(
+                np.ascontiguousarray(params[part]),
+                np.ascontiguousarray(z0[part]),
+                np.ascontiguousarray(base[part]),
+                grid,
+                commands,
+                wind,
+                windy,
+                vehicle,
+                limits[1],
+                limits[0],
+                np.ascontiguousarray(slot[part]),
+                every,
+                reductions[part],
+                final[part],
+                stop_code[part],
+                stop_time[part],
+                history_store,
+                pilots,
+            )
     names = [f"{name}_max" for name in OUTPUT_NAMES] + [f"{name}_min" for name in OUTPUT_NAMES]
     return BatchResult(
         grid_s=grid,
@@ -533,7 +627,7 @@ def simulate_batch(
         stop_code=stop_code,
         stop_time_s=stop_time,
         history_index=rows,
-        history_time_s=grid[:: int(history_every)][:history_points],
+        history_time_s=grid[::every][:history_points],
         histories=history_store,
     )
 

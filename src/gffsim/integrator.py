@@ -49,6 +49,7 @@ from gffsim.dynamics.kernel import (
     rk4_step_from,
     vehicle_rates_loads,
 )
+from gffsim.pilot.loop import pilot_command
 
 __all__ = [
     "DIVERGED",
@@ -289,6 +290,36 @@ def _stop_share(
     return high
 
 
+def _pilot_sample(
+    z: Any,
+    k: int,
+    grid: Any,
+    p: Any,
+    base: Any,
+    vehicle: Any,
+    sample: int,
+    held_e: Any,
+    held_p: Any,
+    sample_step: Any,
+    frozen: Any,
+    crossover: bool,
+    gains: Any,
+    outer: Any,
+    references: Any,
+    delay: int,
+    work: Any,
+) -> Any:
+    """The pilot's sample at grid point k, if one is due there (:func:`pilot_command`):
+    ``(next sample, elevator [rad] and power increments)``, else the held increments."""
+    if sample < sample_step.shape[0] and sample_step[sample] == k:
+        elevator, power = pilot_command(
+            z, grid[k], p, base, frozen[sample], crossover, gains, outer, references, delay,
+            vehicle, work, held_e, held_p,
+        )  # fmt: skip
+        return sample + 1, elevator, power
+    return sample, held_e, held_p
+
+
 def path_loop(
     p: Any,
     z0: Any,
@@ -302,6 +333,7 @@ def path_loop(
     min_airspeed_mps: float,
     states: Any,
     stages: Any,
+    pilot: Any = None,
 ) -> Any:
     """Fly one aircraft over the grid, keeping every step (compiled by numba).
 
@@ -333,6 +365,13 @@ def path_loop(
     states, stages
         Filled in: states ``(n + 1, 9)`` at the step ends, stage derivatives ``(n, 4, 9)``;
         or ``(1, 4, 9)`` to keep only the last step's (all a stop needs).
+    pilot
+        None to fly the inputs alone, or the pilot in the loop (:mod:`gffsim.pilot.loop`):
+        ``(sample_step, frozen, crossover, gains, outer, references, delay, work, pilot_out)``
+        as :func:`gffsim.pilot.loop.pilot_loop` takes them. At each of its samples (a step
+        start) the pilot reads the state and its commands, held to the next sample, add to
+        ``base`` and ``commands``; ``pilot_out`` gets them. (numba compiles the None case
+        without the pilot's code.)
 
     Returns
     -------
@@ -354,13 +393,25 @@ def path_loop(
         gust_u = (wind[0, 0], 0.0, 0.0)
         gust_w = (wind[0, 1], 0.0, 0.0)
     density = local_density(z[4])
+    # the elevator [rad] and power that the commands add to: the base, plus the pilot's
+    # commands of its last sample when it flies
+    held_e, held_p = base[0], base[1]
+    sample = 0
+    if pilot is not None:
+        sample, pilot_e, pilot_p = _pilot_sample(
+            z, 0, grid, p, base, vehicle, 0, 0.0, 0.0, pilot[0], pilot[1], pilot[2],
+            pilot[3], pilot[4], pilot[5], pilot[6], pilot[7],
+        )  # fmt: skip
+        if sample > 0:
+            pilot[8][0, 0], pilot[8][0, 1] = pilot_e, pilot_p
+        held_e, held_p = base[0] + pilot_e, base[1] + pilot_p
     # each step's first stage is evaluated at the previous step's end, from the flow that the
     # stop limits were checked with there (one flow per step end, not two)
     k1 = vehicle_rates_loads(
         z,
         flow(z, gust_u[0], gust_w[0], windy),
-        base[0] + commands[0, 0, 0],
-        base[1] + commands[0, 0, 1],
+        held_e + commands[0, 0, 0],
+        held_p + commands[0, 0, 1],
         density[0],
         servo,
         engine,
@@ -373,14 +424,14 @@ def path_loop(
     for k in range(n):
         step = grid[k + 1] - grid[k]
         elevator = (
-            base[0] + commands[k, 0, 0],
-            base[0] + commands[k, 1, 0],
-            base[0] + commands[k, 2, 0],
+            held_e + commands[k, 0, 0],
+            held_e + commands[k, 1, 0],
+            held_e + commands[k, 2, 0],
         )
         power = (
-            base[1] + commands[k, 0, 1],
-            base[1] + commands[k, 1, 1],
-            base[1] + commands[k, 2, 1],
+            held_p + commands[k, 0, 1],
+            held_p + commands[k, 1, 1],
+            held_p + commands[k, 2, 1],
         )
         if windy:
             gust_u = (wind[2 * k, 0], wind[2 * k + 1, 0], wind[2 * k + 2, 0])
@@ -411,11 +462,20 @@ def path_loop(
             break
         density = local_density(z[4])
         if k + 1 < n:
+            if pilot is not None:  # the next step's inputs, after the pilot's sample there
+                taken = sample
+                sample, pilot_e, pilot_p = _pilot_sample(
+                    z, k + 1, grid, p, base, vehicle, sample, pilot_e, pilot_p, pilot[0],
+                    pilot[1], pilot[2], pilot[3], pilot[4], pilot[5], pilot[6], pilot[7],
+                )  # fmt: skip
+                if sample > taken:
+                    pilot[8][taken, 0], pilot[8][taken, 1] = pilot_e, pilot_p
+                    held_e, held_p = base[0] + pilot_e, base[1] + pilot_p
             k1 = vehicle_rates_loads(
                 z,
                 air,
-                base[0] + commands[k + 1, 0, 0],
-                base[1] + commands[k + 1, 0, 1],
+                held_e + commands[k + 1, 0, 0],
+                held_p + commands[k + 1, 0, 1],
                 density[0],
                 servo,
                 engine,
@@ -449,6 +509,7 @@ def batch_loop(
     stop_code: Any,
     stop_time: Any,
     histories: Any,
+    pilot: Any = None,
 ) -> None:
     """Fly N aircraft over one grid, in parallel over aircraft (compiled by numba).
 
@@ -475,6 +536,11 @@ def batch_loop(
     histories
         Filled in where ``slot`` points, shape ``(K, n // every + 1, 12)`` (left as given after
         a stop).
+    pilot
+        None, or a pilot in the loop for each aircraft (as for :func:`path_loop`):
+        ``(sample_step, frozen, crossover, gains, outer, references, delay, work)``, with
+        ``gains`` and ``outer`` of shape ``(N, 2, m)``, ``references`` ``(N, 12)`` and
+        ``work`` ``(N, m)``, one row per aircraft (:func:`gffsim.pilot.loop.pilot_loop`).
     """
     count = z0.shape[0]
     n = grid.shape[0] - 1
@@ -502,7 +568,16 @@ def batch_loop(
             gust_u = (wind[w, 0, 0], 0.0, 0.0)
             gust_w = (wind[w, 0, 1], 0.0, 0.0)
         air = flow(z, gust_u[0], gust_w[0], windy)
+        # the elevator [rad] and power that the commands add to: the base, plus the pilot's
+        # commands of its last sample when it flies
         elevator_base, power_base = base[i, 0], base[i, 1]
+        sample = 0
+        if pilot is not None:
+            sample, pilot_e, pilot_p = _pilot_sample(
+                z, 0, grid, p, base[i], vehicle, 0, 0.0, 0.0, pilot[0], pilot[1], pilot[2],
+                pilot[3][i], pilot[4][i], pilot[5][i], pilot[6], pilot[7][i],
+            )  # fmt: skip
+            elevator_base, power_base = base[i, 0] + pilot_e, base[i, 1] + pilot_p
         density = local_density(z[4])
         # the first stage of each step, evaluated at the previous step's end with that step's
         # inputs, gives the outputs there too (one evaluation, not two)
@@ -564,17 +639,24 @@ def batch_loop(
                     if code == 0 or share_j < share:
                         code = j + 1
                         share = share_j
-            # the inputs at the step end: the next step's first (after a switch there)
+            # the inputs at the step end: the next step's first (after a switch there, and
+            # after the pilot's sample there)
             elevator_end, power_end = elevator[2], power[2]
-            if k + 1 < n:
-                elevator_end = elevator_base + commands[c, k + 1, 0, 0]
-                power_end = power_base + commands[c, k + 1, 0, 1]
             if code != 0:  # the flight ends inside the step: the state there
                 t_stop = grid[k] + share * step
                 z_new = _along(z, s1, s2, s3, s4, step, share)
                 gust_at_stop = _between3(gust_u[0], gust_u[2], share)
                 air = flow(z_new, gust_at_stop, _between3(gust_w[0], gust_w[2], share), windy)
-                elevator_end, power_end = elevator[2], power[2]
+            elif k + 1 < n:
+                if pilot is not None:
+                    sample, pilot_e, pilot_p = _pilot_sample(
+                        z_new, k + 1, grid, p, base[i], vehicle, sample, pilot_e, pilot_p,
+                        pilot[0], pilot[1], pilot[2], pilot[3][i], pilot[4][i], pilot[5][i],
+                        pilot[6], pilot[7][i],
+                    )  # fmt: skip
+                    elevator_base, power_base = base[i, 0] + pilot_e, base[i, 1] + pilot_p
+                elevator_end = elevator_base + commands[c, k + 1, 0, 0]
+                power_end = power_base + commands[c, k + 1, 0, 1]
             z = z_new
             density = local_density(z[4])
             k1, loads = vehicle_rates_loads(
@@ -614,6 +696,7 @@ def batch_loop_numpy(
     stop_code: Any,
     stop_time: Any,
     histories: Any,
+    pilot: Any = None,
 ) -> None:
     """The NumPy path of :func:`batch_loop`: the same arguments, the same numbers.
 
@@ -628,7 +711,12 @@ def batch_loop_numpy(
         As for :func:`batch_loop`.
     reductions, final, stop_code, stop_time, histories
         Filled in, as by :func:`batch_loop`.
+    pilot
+        None: this path flies no pilot (a piloted batch without numba runs
+        :func:`batch_loop` itself as plain Python).
     """
+    if pilot is not None:
+        raise ValueError("batch_loop_numpy flies no pilot: use batch_loop")
     count = z0.shape[0]
     n = grid.shape[0] - 1
     p = params.T  # p[k] is the array of parameter k over the aircraft
@@ -802,6 +890,7 @@ def fly_path(
         float(min_airspeed_mps),
         states,
         stages,
+        None,
     )
     if compiled:
         from gffsim import _numba

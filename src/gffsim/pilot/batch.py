@@ -5,9 +5,9 @@ same fixed-step RK4 kernel, stop limits, streaming reductions and histories
 (:class:`gffsim.batch.BatchResult`), and the same turbulence of each aircraft's seed
 (:func:`gffsim.turbulence.dryden_gusts`), so that a piloted Monte Carlo meets the gusts of the
 fixed-controls one. Each aircraft has its own pilot, designed at its own trim
-(:func:`gffsim.pilot.design_pilot`); the loop (:func:`gffsim.pilot.loop.pilot_batch_loop`)
-runs in parallel over aircraft, compiled by numba, or as plain Python without it (the same
-numbers).
+(:func:`gffsim.pilot.design_pilot`); the engine's loop (:func:`gffsim.integrator.batch_loop`
+with its ``pilot``) runs in parallel over aircraft, compiled by numba, or as plain Python
+without it (the same numbers).
 """
 
 from __future__ import annotations
@@ -17,26 +17,23 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from gffsim.batch import BatchResult
+from gffsim.batch import BatchResult, fly_on_grid, turbulence_seeds
 from gffsim.dynamics.kernel import (
-    OUTPUT_NAMES,
     P_SERVO_TAU,
     P_SPOOL_DOWN,
     P_SPOOL_UP,
     P_THRUST_IDLE,
     P_THRUST_MAX,
-    VEHICLE_STATES,
 )
 from gffsim.errors import InputError
 from gffsim.inputs import PiecewiseConstant, Sampled, zero
-from gffsim.integrator import SERVO_STEP_LAGS, stage_commands, step_grid
+from gffsim.integrator import SERVO_STEP_LAGS, batch_loop, stage_commands, step_grid
 from gffsim.pilot.design import PilotDesign
-from gffsim.pilot.loop import hands_off_samples, loop_references, pilot_batch_loop
+from gffsim.pilot.loop import hands_off_samples, loop_references
 
 __all__ = ["fly_batch_piloted"]
 
 _SPOOL_STEP_SHARE = 0.25  # steps of at most a quarter of the spool's time constants
-_CHUNK = 1024
 
 
 def fly_batch_piloted(
@@ -149,79 +146,32 @@ def fly_batch_piloted(
     work = np.zeros((count, gains.shape[2]))
 
     rows = np.asarray(list(histories), dtype=np.int64)
-    every = int(history_every)
-    history_points = steps // every + 1
-    slot = np.full(count, -1, dtype=np.int64)
-    slot[rows] = np.arange(rows.size)
-    store = np.full((rows.size, history_points, len(OUTPUT_NAMES)), np.nan)
-    reductions = np.empty((count, 2 * len(OUTPUT_NAMES)))
-    final = np.empty((count, VEHICLE_STATES))
-    stop_code = np.empty(count, dtype=np.int64)
-    stop_time = np.empty(count)
     use_numba = _numba.available() if compiled is None else compiled
-    loop = _numba.for_parameters(params).pilot_batch_loop if use_numba else pilot_batch_loop
-    windy = turbulence is not None
-    chunk = _CHUNK
-    if windy:
-        from gffsim.turbulence import MAX_TURBULENCE_SAMPLES
-
-        chunk = max(1, min(_CHUNK, int(MAX_TURBULENCE_SAMPLES // (2 * grid.size - 1))))
-    for start in range(0, count, chunk):
-        part = slice(start, min(start + chunk, count))
-        wind = np.empty((1, 0, 2))
-        if turbulence is not None:
-            if seeds is None:
-                raise InputError("turbulence needs a seed per aircraft (seeds)")
-            from gffsim.turbulence import dryden_gusts
-
-            times = np.empty(2 * grid.size - 1)
-            times[0::2], times[1::2] = grid, 0.5 * (grid[:-1] + grid[1:])
-            wind = np.ascontiguousarray(
-                dryden_gusts(
-                    times,
-                    airspeed_mps=states[part, 0],
-                    altitude_m=states[part, 4],
-                    intensity=turbulence,
-                    seeds=np.asarray(seeds)[part],
-                    ramp_s=turbulence_ramp_s,
-                )
-            )
-        with np.errstate(all="ignore"):
-            loop(
-                np.ascontiguousarray(params[part]),
-                np.ascontiguousarray(z0[part]),
-                np.ascontiguousarray(base[part]),
-                grid,
-                commands,
-                wind,
-                windy,
-                tuple(bool(v) for v in vehicle),
-                float(limits[1]),
-                float(limits[0]),
-                np.ascontiguousarray(slot[part]),
-                every,
-                reductions[part],
-                final[part],
-                stop_code[part],
-                stop_time[part],
-                store,
-                sample_step,
-                frozen,
-                first.pilot.kind == "crossover",
-                gains[part],
-                outer[part],
-                references[part],
-                int(first.pilot.delay_samples),
-                work[part],
-            )
-    names = [f"{name}_max" for name in OUTPUT_NAMES] + [f"{name}_min" for name in OUTPUT_NAMES]
-    return BatchResult(
-        grid_s=grid,
-        reductions={name: reductions[:, j].copy() for j, name in enumerate(names)},
-        final_states=final[:, :6].copy(),
-        stop_code=stop_code,
-        stop_time_s=stop_time,
-        history_index=rows,
-        history_time_s=grid[::every][:history_points],
-        histories=store,
+    loop = _numba.for_parameters(params).batch_loop if use_numba else batch_loop
+    return fly_on_grid(
+        loop,
+        params,
+        z0,
+        base,
+        grid,
+        commands,
+        (bool(vehicle[0]), bool(vehicle[1]), bool(vehicle[2])),
+        (float(limits[0]), float(limits[1])),
+        rows,
+        int(history_every),
+        (
+            turbulence,
+            None if turbulence is None else turbulence_seeds(seeds, count),
+            turbulence_ramp_s,
+        ),
+        (
+            sample_step,
+            frozen,
+            first.pilot.kind == "crossover",
+            gains,
+            outer,
+            references,
+            int(first.pilot.delay_samples),
+            work,
+        ),
     )

@@ -1,8 +1,9 @@
-"""The closed-loop flight: the pilot of :mod:`gffsim.pilot.design` flying the RK4 kernel.
+"""The closed-loop flight: the pilot of :mod:`gffsim.pilot.design` in the engine's loop.
 
-:func:`pilot_loop` is written in the form numba compiles (:mod:`gffsim._numba`) and plain
-Python runs, like :func:`gffsim.integrator.path_loop`, whose steps it takes: the kernel's
-:func:`~gffsim.dynamics.kernel.rk4_step` over a grid whose step ends include every sample of
+:func:`pilot_command` is the pilot's law at one sample, in the form numba compiles
+(:mod:`gffsim._numba`) and plain Python runs. The engine's own loops fly it
+(:func:`gffsim.integrator.path_loop` and :func:`gffsim.integrator.batch_loop` with their
+``pilot`` argument): the kernel's RK4 steps over a grid whose step ends include every sample of
 the pilot. At each sample the pilot reads the vehicle state (the true state: no sensor noise),
 computes its commands and holds them until the next sample (zero-order hold).
 
@@ -22,37 +23,22 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gffsim.dynamics.kernel import (
-    OUTPUT_NAMES,
     P_ELEVATOR_MAX,
     P_ELEVATOR_MIN,
-    P_MASS,
     P_THRUST_IDLE,
     P_THRUST_MAX,
     VEHICLE_STATES,
-    flow,
-    limit_margins,
-    local_density,
-    observe_from_loads,
-    rk4_step,
-    rk4_step_from,
-    vehicle_rates_loads,
 )
-from gffsim.integrator import DIVERGED, _along, _between3, _extremes, _stop_share
 
 __all__ = [
     "fly_piloted",
     "hands_off_samples",
     "loop_references",
-    "pilot_batch_loop",
     "pilot_command",
     "pilot_loop",
 ]
 
-prange = range  # numba.prange in the compiled copy (gffsim._numba)
-
 _STATES = VEHICLE_STATES
-_LIMITS = 5
-_OUTPUTS = len(OUTPUT_NAMES)
 
 
 def pilot_command(
@@ -178,7 +164,10 @@ def pilot_loop(
     stages: Any,
     pilot_out: Any,
 ) -> Any:
-    """Fly one aircraft with the pilot over the grid, keeping every step (compiled by numba).
+    """Fly one aircraft with the pilot over the grid, keeping every step (plain Python).
+
+    :func:`gffsim.integrator.path_loop` with the pilot's arguments: the engine's own loop,
+    which numba compiles (:func:`fly_piloted` calls the compiled copy).
 
     Parameters
     ----------
@@ -215,256 +204,13 @@ def pilot_loop(
     tuple
         ``(steps, fired)`` as :func:`gffsim.integrator.path_loop` returns.
     """
-    n = grid.shape[0] - 1
-    z = (z0[0], z0[1], z0[2], z0[3], z0[4], z0[5], z0[6], z0[7], z0[8])
-    for j in range(_STATES):
-        states[0, j] = z0[j]
-    gust_u = (0.0, 0.0, 0.0)
-    gust_w = (0.0, 0.0, 0.0)
-    density = local_density(z[4])
-    sample = 0
-    samples = sample_step.shape[0]
-    pilot_e = 0.0
-    pilot_p = 0.0
-    for k in range(n):
-        if sample < samples and sample_step[sample] == k:
-            pilot_e, pilot_p = pilot_command(
-                z,
-                grid[k],
-                p,
-                base,
-                frozen[sample],
-                crossover,
-                gains,
-                outer,
-                references,
-                delay,
-                vehicle,
-                work,
-                pilot_e,
-                pilot_p,
-            )
-            pilot_out[sample, 0] = pilot_e
-            pilot_out[sample, 1] = pilot_p
-            sample += 1
-        step = grid[k + 1] - grid[k]
-        elevator = (
-            base[0] + pilot_e + commands[k, 0, 0],
-            base[0] + pilot_e + commands[k, 1, 0],
-            base[0] + pilot_e + commands[k, 2, 0],
-        )
-        power = (
-            base[1] + pilot_p + commands[k, 0, 1],
-            base[1] + pilot_p + commands[k, 1, 1],
-            base[1] + pilot_p + commands[k, 2, 1],
-        )
-        if windy:
-            gust_u = (wind[2 * k, 0], wind[2 * k + 1, 0], wind[2 * k + 2, 0])
-            gust_w = (wind[2 * k, 1], wind[2 * k + 1, 1], wind[2 * k + 2, 1])
-        z, k1, k2, k3, k4 = rk4_step(
-            z, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
-        )
-        density = local_density(z[4])
-        total = 0.0
-        kept = k % stages.shape[0]
-        for j in range(_STATES):
-            states[k + 1, j] = z[j]
-            stages[kept, 0, j] = k1[j]
-            stages[kept, 1, j] = k2[j]
-            stages[kept, 2, j] = k3[j]
-            stages[kept, 3, j] = k4[j]
-            total += z[j]
-        if not math.isfinite(total):
-            return k + 1, -1
-        air = flow(z, gust_u[2], gust_w[2], windy)
-        margins = limit_margins(z, air, ground_m, min_airspeed_mps, vehicle[2], p)
-        fired = 0
-        for j in range(_LIMITS):
-            if margins[j] <= 0.0:
-                fired |= 1 << j
-        if fired:
-            return k + 1, fired
-    return n, 0
+    from gffsim.integrator import path_loop
 
-
-def pilot_batch_loop(
-    params: Any,
-    z0: Any,
-    base: Any,
-    grid: Any,
-    commands: Any,
-    wind: Any,
-    windy: bool,
-    vehicle: Any,
-    ground_m: float,
-    min_airspeed_mps: float,
-    slot: Any,
-    every: int,
-    reductions: Any,
-    final: Any,
-    stop_code: Any,
-    stop_time: Any,
-    histories: Any,
-    sample_step: Any,
-    frozen: Any,
-    crossover: bool,
-    gains: Any,
-    outer: Any,
-    references: Any,
-    delay: int,
-    work: Any,
-) -> None:
-    """Fly N aircraft, each with its own pilot, in parallel over aircraft (compiled by numba).
-
-    :func:`gffsim.integrator.batch_loop` with the pilot of :func:`pilot_loop`: the same steps,
-    stops, streaming reductions and histories; the pilot's commands at each of its samples add
-    to the trim and the manoeuvre.
-
-    Parameters
-    ----------
-    params, z0, base, grid, commands, wind, windy, vehicle, ground_m, min_airspeed_mps
-        As for :func:`gffsim.integrator.batch_loop`.
-    slot, every, reductions, final, stop_code, stop_time, histories
-        As for :func:`gffsim.integrator.batch_loop`.
-    sample_step, frozen, crossover, delay
-        As for :func:`pilot_loop`, shared by all aircraft.
-    gains, outer
-        Each aircraft's gains, shape ``(N, 2, m)``.
-    references
-        Each aircraft's references, shape ``(N, 12)`` (:func:`pilot_loop`).
-    work
-        Each aircraft's loop state, shape ``(N, m)``, zero from a trim.
-    """
-    count = z0.shape[0]
-    n = grid.shape[0] - 1
-    command_sets = commands.shape[0]
-    wind_sets = max(wind.shape[0], 1)
-    servo, engine, burn = vehicle[0], vehicle[1], vehicle[2]
-    samples = sample_step.shape[0]
-    for i in prange(count):
-        p = params[i]
-        c = i % command_sets
-        w = i % wind_sets
-        z = (
-            z0[i, 0],
-            z0[i, 1],
-            z0[i, 2],
-            z0[i, 3],
-            z0[i, 4],
-            z0[i, 5],
-            z0[i, 6],
-            z0[i, 7],
-            z0[i, 8],
-        )
-        gust_u = (0.0, 0.0, 0.0)
-        gust_w = (0.0, 0.0, 0.0)
-        if windy:
-            gust_u = (wind[w, 0, 0], 0.0, 0.0)
-            gust_w = (wind[w, 0, 1], 0.0, 0.0)
-        air = flow(z, gust_u[0], gust_w[0], windy)
-        elevator_base, power_base = base[i, 0], base[i, 1]
-        pilot_e = 0.0
-        pilot_p = 0.0
-        sample = 0
-        if samples > 0 and sample_step[0] == 0:
-            pilot_e, pilot_p = pilot_command(
-                z, grid[0], p, base[i], frozen[0], crossover, gains[i], outer[i],
-                references[i], delay, vehicle, work[i], pilot_e, pilot_p,
-            )  # fmt: skip
-            sample = 1
-        density = local_density(z[4])
-        k1, loads = vehicle_rates_loads(
-            z,
-            air,
-            elevator_base + pilot_e + commands[c, 0, 0, 0],
-            power_base + pilot_p + commands[c, 0, 0, 1],
-            density[0],
-            servo,
-            engine,
-            burn,
-            p,
-        )
-        y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
-        high = y
-        low = y
-        row = slot[i]
-        if row >= 0:
-            for j in range(_OUTPUTS):
-                histories[row, 0, j] = y[j]
-        code = 0
-        t_stop = grid[n]
-        for k in range(n):
-            step = grid[k + 1] - grid[k]
-            elevator = (
-                elevator_base + pilot_e + commands[c, k, 0, 0],
-                elevator_base + pilot_e + commands[c, k, 1, 0],
-                elevator_base + pilot_e + commands[c, k, 2, 0],
-            )
-            power = (
-                power_base + pilot_p + commands[c, k, 0, 1],
-                power_base + pilot_p + commands[c, k, 1, 1],
-                power_base + pilot_p + commands[c, k, 2, 1],
-            )
-            if windy:
-                gust_u = (wind[w, 2 * k, 0], wind[w, 2 * k + 1, 0], wind[w, 2 * k + 2, 0])
-                gust_w = (wind[w, 2 * k, 1], wind[w, 2 * k + 1, 1], wind[w, 2 * k + 2, 1])
-            z_new, s1, s2, s3, s4 = rk4_step_from(
-                z, k1, step, elevator, power, gust_u, gust_w, windy, vehicle, density, p
-            )
-            total = 0.0
-            for j in range(_STATES):
-                total += z_new[j]
-            if not math.isfinite(total):
-                code = DIVERGED
-                t_stop = grid[k]
-                break
-            air = flow(z_new, gust_u[2], gust_w[2], windy)
-            margins = limit_margins(z_new, air, ground_m, min_airspeed_mps, burn, p)
-            stages = (s1, s2, s3, s4)
-            gusts = (gust_u[0], gust_u[2], gust_w[0], gust_w[2])
-            share = 1.0
-            for j in range(_LIMITS):
-                if margins[j] <= 0.0:
-                    share_j = _stop_share(
-                        j, z, stages, step, gusts, windy, ground_m, min_airspeed_mps, burn, p
-                    )
-                    if code == 0 or share_j < share:
-                        code = j + 1
-                        share = share_j
-            elevator_end, power_end = elevator[2], power[2]
-            if code != 0:  # the flight ends inside the step: the state there
-                t_stop = grid[k] + share * step
-                z_new = _along(z, s1, s2, s3, s4, step, share)
-                gust_at_stop = _between3(gust_u[0], gust_u[2], share)
-                air = flow(z_new, gust_at_stop, _between3(gust_w[0], gust_w[2], share), windy)
-            elif k + 1 < n:  # the next step's first inputs, after the pilot's sample there
-                if sample < samples and sample_step[sample] == k + 1:
-                    pilot_e, pilot_p = pilot_command(
-                        z_new, grid[k + 1], p, base[i], frozen[sample], crossover, gains[i],
-                        outer[i], references[i], delay, vehicle, work[i], pilot_e, pilot_p,
-                    )  # fmt: skip
-                    sample += 1
-                elevator_end = elevator_base + pilot_e + commands[c, k + 1, 0, 0]
-                power_end = power_base + pilot_p + commands[c, k + 1, 0, 1]
-            z = z_new
-            density = local_density(z[4])
-            k1, loads = vehicle_rates_loads(
-                z, air, elevator_end, power_end, density[0], servo, engine, burn, p
-            )
-            y = observe_from_loads(z, air, loads, p[P_MASS] - z[8], p)
-            high, low = _extremes(high, low, y)
-            if code != 0:
-                break
-            if row >= 0 and (k + 1) % every == 0:
-                for j in range(_OUTPUTS):
-                    histories[row, (k + 1) // every, j] = y[j]
-        for j in range(_OUTPUTS):
-            reductions[i, j] = high[j]
-            reductions[i, _OUTPUTS + j] = low[j]
-        for j in range(_STATES):
-            final[i, j] = z[j]
-        stop_code[i] = code
-        stop_time[i] = t_stop
+    pilot = (sample_step, frozen, crossover, gains, outer, references, delay, work, pilot_out)
+    return path_loop(
+        p, z0, base, grid, commands, wind, windy, vehicle, ground_m, min_airspeed_mps, states,
+        stages, pilot,
+    )  # fmt: skip
 
 
 def loop_references(design: Any) -> NDArray[np.float64]:
@@ -593,7 +339,9 @@ def fly_piloted(
     if compiled:
         from gffsim import _numba
 
-        flown, fired = _numba.for_parameters(arguments[0]).pilot_loop(*arguments)
+        flown, fired = _numba.for_parameters(arguments[0]).path_loop(
+            *arguments[:10], states, stages, (*arguments[10:18], pilot_out)
+        )
     else:
         with np.errstate(all="ignore"):
             flown, fired = pilot_loop(*arguments)
