@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
@@ -17,7 +18,7 @@ import click
 import numpy as np
 
 from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
-from gffsim.errors import InputError, shown
+from gffsim.errors import GffsimWarning, InputError, shown
 from gffsim.windtunnel.aerotables import (
     DEFAULT_ALPHA_BIN_RAD,
     MAX_TABLE_POINTS,
@@ -345,7 +346,9 @@ def _updated_aircraft(
             f"Tunnel {result.tunnel.name}, model {result.model.name}; corrections off: "
             f"{', '.join(off) or 'none'}; wake model {result.reduced.corrections.wake_model}.",
             f"Tables ({axes}): the corrected points of runs {runs}, {model.alpha_rad.size} "
-            f"alphas, {lo_deg:.3f} to {hi_deg:.3f} deg (the range flown), points within "
+            f"alphas, {lo_deg:.3f} to {hi_deg:.3f} deg (the range flown; {aircraft.name} flew "
+            f"{_degrees_text(math.degrees(aircraft.alpha_min_rad))} to "
+            f"{_degrees_text(math.degrees(aircraft.alpha_max_rad))} deg), points within "
             f"{bin_deg:g} deg averaged; {stall}. Any tables of the base aircraft are replaced.",
             f"Fit: runs {runs}, alpha <= {linear_deg:.2f} deg, "
             f"{fit.count} points; offset runs left out: {offset}.",
@@ -365,7 +368,56 @@ def _updated_aircraft(
     return updated, header
 
 
-def _aircraft_summary(aircraft: Any) -> dict[str, Any]:
+def _rising_moment(alpha_rad: tuple[float, ...], moment: tuple[float, ...]) -> dict[str, Any]:
+    """Where a C_m table rises with alpha (statically unstable), from the signs of its steps.
+
+    PCHIP follows the sign of each step between knots (it is monotone where the data are), so
+    the model flown has dC_m/dalpha > 0 exactly on the intervals whose step is positive.
+
+    Returns
+    -------
+    dict
+        ``sign_changes`` (how often the sign of the step changes, zero steps skipped) and
+        ``rising_alpha_deg`` (the alpha intervals of positive step, neighbours merged, [deg]).
+    """
+    steps = np.diff(np.asarray(moment, dtype=float))
+    signs = np.sign(steps[steps != 0.0])
+    alpha_deg = np.degrees(np.asarray(alpha_rad, dtype=float))
+    rising: list[list[float]] = []
+    for k in np.flatnonzero(steps > 0.0):
+        if rising and rising[-1][1] == alpha_deg[k]:
+            rising[-1][1] = float(alpha_deg[k + 1])
+        else:
+            rising.append([float(alpha_deg[k]), float(alpha_deg[k + 1])])
+    return {"sign_changes": int(np.sum(signs[1:] != signs[:-1])), "rising_alpha_deg": rising}
+
+
+def _degrees_text(value_deg: float, digits: int = 3) -> str:
+    """An angle to ``digits`` decimals without trailing zeros: ``-0.002``, ``16.243``, ``-5``."""
+    text = f"{value_deg:.{digits}f}".rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
+def _moment_warning(target: str, summary: dict[str, Any]) -> str | None:
+    """One line when the written C_m table's slope changes sign, naming where it rises."""
+    moment = summary.get("pitching_moment_table")
+    if moment is None or moment["sign_changes"] == 0:
+        return None
+    where = ", ".join(
+        f"{_degrees_text(low, 2)} to {_degrees_text(high, 2)}"
+        for low, high in moment["rising_alpha_deg"]
+    )
+    cm_alpha = summary["derivatives"]["Cm_alpha_per_rad"]
+    return (
+        f"--to {target}: the C_m table rises with alpha from {where} deg, so the model is "
+        f"statically unstable there (the slope of C_m changes sign {moment['sign_changes']} "
+        f"times between knots; over the linear range Cm_alpha is {cm_alpha:+.4f} /rad): the "
+        "binned moment is noisier than its slope; a wider --alpha-bin averages neighbouring "
+        "alphas"
+    )
+
+
+def _aircraft_summary(aircraft: Any, base: Any) -> dict[str, Any]:
     """What the --to model file holds from the tunnel, for the JSON and text summaries."""
     from gffsim.aero import max_lift
 
@@ -378,6 +430,14 @@ def _aircraft_summary(aircraft: Any) -> dict[str, Any]:
         "tables": [n for n, v in names if v is not None],
         "table_points": len(t.alpha_rad),
         "alpha_range_deg": [math.degrees(t.alpha_rad[0]), math.degrees(t.alpha_rad[-1])],
+        "base_name": base.name,
+        "base_alpha_range_deg": [
+            math.degrees(base.alpha_min_rad),
+            math.degrees(base.alpha_max_rad),
+        ],
+        "pitching_moment_table": (
+            None if t.pitching_moment is None else _rising_moment(t.alpha_rad, t.pitching_moment)
+        ),
         "CL_max": None if stall is None else stall[0],
         "alpha_CL_max_deg": None if stall is None else math.degrees(stall[1]),
         "derivatives": {
@@ -592,8 +652,11 @@ def reduce_command(
         "repeatability_source": result.repeatability_source,
         "files": {roles[p]: str(p) for p in (csv_out, png_out, toml_out) if p is not None},
     }
-    if updated is not None:
-        summary["aircraft"] = _aircraft_summary(updated[0])
+    if updated is not None and aircraft is not None:
+        summary["aircraft"] = _aircraft_summary(updated[0], aircraft)
+        warning = _moment_warning(shown(aircraft_out), summary["aircraft"])
+        if warning is not None:
+            warnings.warn(warning, GffsimWarning, stacklevel=1)
     try:
         text = json.dumps(summary, indent=2, allow_nan=False)
     except ValueError:
@@ -699,6 +762,16 @@ def _echo_summary(s: dict[str, Any]) -> None:
             f"({a['alpha_range_deg'][0]:.3f} to {a['alpha_range_deg'][1]:.3f} deg), {stall}; "
             + ", ".join(f"{k} {v:.4g}" for k, v in a["derivatives"].items())
             + f" (e for the aircraft's aspect ratio {a['aspect_ratio']:.4g})"
+        )
+        flown = " to ".join(_degrees_text(v) for v in a["alpha_range_deg"])
+        before = " to ".join(_degrees_text(v) for v in a["base_alpha_range_deg"])
+        click.echo(
+            f"  the model flies alpha {flown} deg (the tables' range; "
+            + (
+                f"{a['base_name']} flew {before} deg)"
+                if flown != before
+                else f"the same as {a['base_name']})"
+            )
         )
     for role, path in s["files"].items():
         click.echo(f"wrote {path}  ({role})")

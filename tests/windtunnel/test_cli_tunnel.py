@@ -13,6 +13,7 @@ import io
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tomllib
@@ -747,3 +748,80 @@ def test_update_aircraft_without_a_moment_balance_keeps_the_base_moment(capsys, 
     assert "aerodynamics.tables.Cm" not in tomllib.loads(again.read_text())["sources"]
     assert load_aircraft(again).aero_tables.pitching_moment is None
     assert load_aircraft(again).aero.cm0 == load_aircraft(full).aero.cm0
+
+
+def _hand_moment_table(rows):
+    """The C_m table by hand from the coefficient rows: runs 1-3 averaged per tunnel setting."""
+    settings = sorted({r["uncorrected_alpha_deg"] for r in rows})
+    alpha, moment = [], []
+    for setting in settings:
+        same = [r for r in rows if r["uncorrected_alpha_deg"] == setting]
+        alpha.append(sum(r["alpha_deg"] for r in same) / len(same))
+        moment.append(sum(r["Cm"] for r in same) / len(same))
+    return np.array(alpha), np.array(moment)
+
+
+def test_update_aircraft_says_the_range_flown_and_warns_where_the_moment_rises(capsys, tmp_path):
+    coefficients, target = tmp_path / "c.csv", tmp_path / "t.toml"
+    code, out, err = run(
+        capsys, "tunnel", "reduce", "--out", coefficients, "--update-aircraft", "gff14",
+        "--to", target,
+    )  # fmt: skip
+    assert code == 0
+    alpha, moment = _hand_moment_table(_rows(coefficients))
+    assert alpha.size == 17
+    # gff14 flies -5 to 16 deg (its model file); the tables the hand-averaged alphas' ends
+    shipped = tomllib.loads((ROOT / "src/gffsim/aircraft/library/gff14.toml").read_text())
+    base = (shipped["aerodynamics"]["alpha_min_deg"], shipped["aerodynamics"]["alpha_max_deg"])
+    assert base == (-5.0, 16.0)
+    assert f"{alpha[0]:.3f}" == "-0.002" and f"{alpha[-1]:.3f}" == "16.243"
+    assert (
+        "  the model flies alpha -0.002 to 16.243 deg (the tables' range; gff14 flew -5 to "
+        "16 deg)\n" in out
+    )
+    assert "(the range flown; gff14 flew -5 to 16 deg)" in target.read_text()
+    # the noisy binned C_m of the sample rises over four knot intervals: 8 sign changes
+    steps = np.diff(moment)
+    rising = np.flatnonzero(steps > 0)
+    assert rising.tolist() == [2, 7, 10, 14]
+    assert int(np.sum(np.diff(np.sign(steps)) != 0)) == 8
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        f"gffsim: warning: --to {target}: the C_m table rises with alpha from "
+    )
+    intervals = re.findall(r"(-?[\d.]+) to (-?[\d.]+)", lines[0].split(" deg, so")[0])
+    assert len(intervals) == 4
+    for (low, high), k in zip(intervals, rising, strict=True):
+        assert float(low) == pytest.approx(alpha[k], abs=0.005)
+        assert float(high) == pytest.approx(alpha[k + 1], abs=0.005)
+    assert "changes sign 8 times" in lines[0] and "statically unstable there" in lines[0]
+    # the file is written all the same (a warning, not an error), with the table warned about
+    np.testing.assert_allclose(
+        load_aircraft(target).aero_tables.pitching_moment, moment, atol=1e-10
+    )
+    # a 1.5 deg bin takes two neighbouring settings (1.02 deg apart) a bin: by hand, their
+    # averages fall steadily, and no warning is given
+    rows = _rows(coefficients)
+    pairs = [[r for r in rows if r["uncorrected_alpha_deg"] in (s, s + 1)] for s in range(0, 17, 2)]
+    averaged = [sum(r["Cm"] for r in pair) / len(pair) for pair in pairs]
+    assert np.all(np.diff(averaged) < 0)
+    code, out, err = run(
+        capsys, "tunnel", "reduce", "--json", "--update-aircraft", target, "--to",
+        tmp_path / "wide.toml", "--alpha-bin", 1.5,
+    )  # fmt: skip
+    assert code == 0 and err == ""
+    summary = json.loads(out)["aircraft"]
+    assert summary["table_points"] == 9
+    assert summary["pitching_moment_table"] == {"sign_changes": 0, "rising_alpha_deg": []}
+    np.testing.assert_allclose(summary["base_alpha_range_deg"], alpha[[0, -1]], atol=1e-8)
+    np.testing.assert_allclose(
+        load_aircraft(tmp_path / "wide.toml").aero_tables.pitching_moment, averaged, atol=1e-10
+    )
+    # updated again from a tunnel file with the same bins: the range flown is unchanged, said so
+    code, out, err = run(
+        capsys, "tunnel", "reduce", "--update-aircraft", target, "--to", tmp_path / "again.toml"
+    )
+    assert code == 0 and err.count("gffsim: warning: ") == 1
+    assert (
+        "  the model flies alpha -0.002 to 16.243 deg (the tables' range; the same as t)\n" in out
+    )
