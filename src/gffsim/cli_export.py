@@ -10,10 +10,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
+from click.core import ParameterSource
 
 from gffsim.cli import MAX_AIRSPEED_MPS, _aircraft_option, _altitude_type, _Deferred
 from gffsim.cli_common import FiniteFloat
-from gffsim.errors import shown
+from gffsim.errors import TrimError, shown
 
 __all__ = ["export"]
 
@@ -117,7 +118,18 @@ def jsbsim_command(
     if model_name is not None:
         check_model_name(model_name)
     model = load_aircraft(aircraft)
-    trimmed = trim(model, airspeed_mps, altitude_m)
+    try:
+        trimmed = trim(model, airspeed_mps, altitude_m)
+    except TrimError as error:
+        source = click.get_current_context().get_parameter_source("airspeed_mps")
+        if source is not ParameterSource.DEFAULT:
+            raise
+        raise TrimError(
+            _with_default_airspeed(str(error), airspeed_mps),
+            reason=error.reason,
+            value=error.value,
+            limit=error.limit,
+        ) from None
     files = export_jsbsim(
         model,
         trimmed,
@@ -137,5 +149,16 @@ def jsbsim_command(
     if files.trim_throttle is not None:
         click.echo(
             "  to hold it, set fcs/throttle-cmd-norm to fcs/gffsim/trim-throttle-norm "
-            f"({files.trim_throttle:.4f}) after run_ic()"
+            f"({files.trim_throttle:.4f}) before run_ic()"
         )
+
+
+def _with_default_airspeed(message: str, airspeed_mps: float) -> str:
+    """A trim failure at the --airspeed default, saying that the speed was not the user's."""
+    note = " (the --airspeed default; give the aircraft's own speed)"
+    at = f"at {airspeed_mps:g} m/s"
+    if at in message:
+        return message.replace(at, at + note, 1)
+    return (
+        f"{message}; {airspeed_mps:g} m/s is the --airspeed default: give the aircraft's own speed"
+    )
