@@ -135,7 +135,8 @@ def show(name_or_path: str) -> None:
     """Every parameter of a built-in aircraft or a model file, with units, ranges and sources.
 
     Values are as in the file: angles in degrees, derivatives per radian. The range is the
-    plausible range a value must lie in to load.
+    plausible range a value must lie in to load. A long list, such as a wind-tunnel table, is
+    shown as its size and extent (17 values, -0.00164 to 16.2 deg); the file holds each value.
     """
     from rich import box
     from rich.console import Console, Group
