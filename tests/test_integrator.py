@@ -176,3 +176,69 @@ def test_a_command_that_does_not_simulate_never_imports_numba():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stderr.strip().splitlines()[-1] == "False"
+
+
+def _piloted_path(compiled: bool, gain_per_m: float):
+    """A doublet flown by path_loop with a pilot whose only gain is elevator on the altitude
+    error, sampled every 7th step."""
+    from gffsim.integrator import path_loop
+    from gffsim.pilot import Pilot, design_pilot
+    from gffsim.pilot.loop import loop_references
+
+    aircraft = load_aircraft()
+    t = trim(aircraft, 40.0, 100.0)
+    design = design_pilot(aircraft, t, Pilot())
+    p = kernel_parameters(aircraft)[0]
+    z0 = np.concatenate((t.state, t.inputs, [0.0]))
+    grid = step_grid(np.array([0.0, 0.5, 1.0, 1.5, 3.0]), 0.01)
+    signal = doublet(math.radians(2.0), 0.5, 0.5)
+    commands = np.zeros((grid.size - 1, 3, 2))
+    for k, times in enumerate(stage_times(grid)):
+        commands[:, k, 0] = signal(times)
+    sample_step = np.arange(0, grid.size - 1, 7, dtype=np.int64)  # every 7th step start
+    gains = np.zeros_like(design.gains)
+    gains[0, 4] = gain_per_m  # u_e = -K h_error (pilot_command)
+    states = np.empty((grid.size, 9))
+    stages = np.empty((grid.size - 1, 4, 9))
+    pilot_out = np.full((sample_step.size, 2), np.nan)
+    arguments = (p, z0, np.array(t.inputs), grid, commands, np.empty((0, 2)), False)
+    arguments += ((False, False, False), -1e9, 1.0, states, stages)
+    references = loop_references(design)
+    loops = (
+        sample_step, np.zeros_like(sample_step), False, gains, design.outer, references, 0,
+        np.zeros(gains.shape[1]), pilot_out,
+    )  # fmt: skip
+    loop = _numba.for_parameters(p).path_loop if compiled else path_loop
+    with np.errstate(all="ignore"):
+        flown, fired = loop(*arguments, loops)
+    assert (flown, fired) == (grid.size - 1, 0)
+    return grid, commands, states, pilot_out, sample_step, references
+
+
+@pytest.mark.parametrize("compiled", [pytest.param(True, marks=needs_numba), False])
+def test_the_pilot_in_the_engines_loop_reads_the_state_at_its_samples_and_holds(compiled):
+    # by hand: the hold's elevator at a sample is -K (h - h_ref) of the state at that step's
+    # start (pilot_command, no limits reached); and flying those held increments as plain
+    # commands, without a pilot, must give the same flight (a zero-order hold from the sample)
+    gain = -0.005  # rad/m, the sign of the design's altitude gain (a climb pitches down)
+    grid, commands, states, pilot_out, sample_step, references = _piloted_path(compiled, gain)
+    np.testing.assert_allclose(
+        pilot_out[:, 0], -gain * (states[sample_step, 4] - references[2]), rtol=1e-12, atol=0
+    )
+    assert np.all(pilot_out[:, 1] == 0.0) and np.abs(pilot_out[:, 0]).max() > 1e-4
+    held = np.repeat(pilot_out, np.diff(np.append(sample_step, grid.size - 1)), axis=0)
+    commands_with_pilot = commands + held[:, None, :]
+    aircraft = load_aircraft()
+    t = trim(aircraft, 40.0, 100.0)
+    states_replayed, _, _, _ = fly_path(
+        kernel_parameters(aircraft)[0],
+        np.concatenate((t.state, t.inputs, [0.0])),
+        np.array(t.inputs),
+        grid,
+        commands_with_pilot,
+        None,
+        -1e9,
+        1.0,
+        compiled=compiled,
+    )
+    np.testing.assert_allclose(states_replayed, states, rtol=1e-12, atol=1e-12)

@@ -66,7 +66,6 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.integrator", "_margin_along", False),
     ("gffsim.integrator", "_stop_share", False),
     ("gffsim.pilot.loop", "pilot_command", False),
-    ("gffsim.integrator", "_pilot_sample", False),
     ("gffsim.integrator", "path_loop", False),
     ("gffsim.integrator", "batch_loop", True),
 )

@@ -290,36 +290,6 @@ def _stop_share(
     return high
 
 
-def _pilot_sample(
-    z: Any,
-    k: int,
-    grid: Any,
-    p: Any,
-    base: Any,
-    vehicle: Any,
-    sample: int,
-    held_e: Any,
-    held_p: Any,
-    sample_step: Any,
-    frozen: Any,
-    crossover: bool,
-    gains: Any,
-    outer: Any,
-    references: Any,
-    delay: int,
-    work: Any,
-) -> Any:
-    """The pilot's sample at grid point k, if one is due there (:func:`pilot_command`):
-    ``(next sample, elevator [rad] and power increments)``, else the held increments."""
-    if sample < sample_step.shape[0] and sample_step[sample] == k:
-        elevator, power = pilot_command(
-            z, grid[k], p, base, frozen[sample], crossover, gains, outer, references, delay,
-            vehicle, work, held_e, held_p,
-        )  # fmt: skip
-        return sample + 1, elevator, power
-    return sample, held_e, held_p
-
-
 def path_loop(
     p: Any,
     z0: Any,
@@ -398,12 +368,15 @@ def path_loop(
     held_e, held_p = base[0], base[1]
     sample = 0
     if pilot is not None:
-        sample, pilot_e, pilot_p = _pilot_sample(
-            z, 0, grid, p, base, vehicle, 0, 0.0, 0.0, pilot[0], pilot[1], pilot[2],
-            pilot[3], pilot[4], pilot[5], pilot[6], pilot[7],
-        )  # fmt: skip
-        if sample > 0:
-            pilot[8][0, 0], pilot[8][0, 1] = pilot_e, pilot_p
+        sample_step, frozen, pilot_out = pilot[0], pilot[1], pilot[8]
+        pilot_e, pilot_p = 0.0, 0.0
+        if sample_step.shape[0] > 0 and sample_step[0] == 0:
+            pilot_e, pilot_p = pilot_command(
+                z, grid[0], p, base, frozen[0], pilot[2], pilot[3], pilot[4], pilot[5],
+                pilot[6], vehicle, pilot[7], pilot_e, pilot_p,
+            )  # fmt: skip
+            pilot_out[0, 0], pilot_out[0, 1] = pilot_e, pilot_p
+            sample = 1
         held_e, held_p = base[0] + pilot_e, base[1] + pilot_p
     # each step's first stage is evaluated at the previous step's end, from the flow that the
     # stop limits were checked with there (one flow per step end, not two)
@@ -463,13 +436,13 @@ def path_loop(
         density = local_density(z[4])
         if k + 1 < n:
             if pilot is not None:  # the next step's inputs, after the pilot's sample there
-                taken = sample
-                sample, pilot_e, pilot_p = _pilot_sample(
-                    z, k + 1, grid, p, base, vehicle, sample, pilot_e, pilot_p, pilot[0],
-                    pilot[1], pilot[2], pilot[3], pilot[4], pilot[5], pilot[6], pilot[7],
-                )  # fmt: skip
-                if sample > taken:
-                    pilot[8][taken, 0], pilot[8][taken, 1] = pilot_e, pilot_p
+                if sample < sample_step.shape[0] and sample_step[sample] == k + 1:
+                    pilot_e, pilot_p = pilot_command(
+                        z, grid[k + 1], p, base, frozen[sample], pilot[2], pilot[3], pilot[4],
+                        pilot[5], pilot[6], vehicle, pilot[7], pilot_e, pilot_p,
+                    )  # fmt: skip
+                    pilot_out[sample, 0], pilot_out[sample, 1] = pilot_e, pilot_p
+                    sample += 1
                     held_e, held_p = base[0] + pilot_e, base[1] + pilot_p
             k1 = vehicle_rates_loads(
                 z,
@@ -572,11 +545,17 @@ def batch_loop(
         # commands of its last sample when it flies
         elevator_base, power_base = base[i, 0], base[i, 1]
         sample = 0
-        if pilot is not None:
-            sample, pilot_e, pilot_p = _pilot_sample(
-                z, 0, grid, p, base[i], vehicle, 0, 0.0, 0.0, pilot[0], pilot[1], pilot[2],
-                pilot[3][i], pilot[4][i], pilot[5][i], pilot[6], pilot[7][i],
-            )  # fmt: skip
+        if pilot is not None:  # this aircraft's pilot
+            sample_step, frozen, crossover, delay = pilot[0], pilot[1], pilot[2], pilot[6]
+            gains, outer, references, work = pilot[3][i], pilot[4][i], pilot[5][i], pilot[7][i]
+            trim_i = base[i]
+            pilot_e, pilot_p = 0.0, 0.0
+            if sample_step.shape[0] > 0 and sample_step[0] == 0:
+                pilot_e, pilot_p = pilot_command(
+                    z, grid[0], p, trim_i, frozen[0], crossover, gains, outer, references,
+                    delay, vehicle, work, pilot_e, pilot_p,
+                )  # fmt: skip
+                sample = 1
             elevator_base, power_base = base[i, 0] + pilot_e, base[i, 1] + pilot_p
         density = local_density(z[4])
         # the first stage of each step, evaluated at the previous step's end with that step's
@@ -649,12 +628,14 @@ def batch_loop(
                 air = flow(z_new, gust_at_stop, _between3(gust_w[0], gust_w[2], share), windy)
             elif k + 1 < n:
                 if pilot is not None:
-                    sample, pilot_e, pilot_p = _pilot_sample(
-                        z_new, k + 1, grid, p, base[i], vehicle, sample, pilot_e, pilot_p,
-                        pilot[0], pilot[1], pilot[2], pilot[3][i], pilot[4][i], pilot[5][i],
-                        pilot[6], pilot[7][i],
-                    )  # fmt: skip
-                    elevator_base, power_base = base[i, 0] + pilot_e, base[i, 1] + pilot_p
+                    if sample < sample_step.shape[0] and sample_step[sample] == k + 1:
+                        pilot_e, pilot_p = pilot_command(
+                            z_new, grid[k + 1], p, trim_i, frozen[sample], crossover, gains,
+                            outer, references, delay, vehicle, work, pilot_e, pilot_p,
+                        )  # fmt: skip
+                        sample += 1
+                        elevator_base = base[i, 0] + pilot_e
+                        power_base = base[i, 1] + pilot_p
                 elevator_end = elevator_base + commands[c, k + 1, 0, 0]
                 power_end = power_base + commands[c, k + 1, 0, 1]
             z = z_new

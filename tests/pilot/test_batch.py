@@ -96,3 +96,21 @@ def test_pilots_of_another_vehicle_are_refused(gff14: Aircraft, trim_40mps: Trim
         fly_batch_piloted(
             *batch_inputs(gff14, trim_40mps), 5.0, [design] * COUNT, vehicle=(True, True, False)
         )
+
+
+@pytest.mark.parametrize(
+    ("seeds", "words"),
+    [(None, "needs a seed"), (np.arange(COUNT - 1), "2 entries for 3"), ([0.5, 1, 2], "whole")],
+)
+def test_the_piloted_batch_checks_its_seeds_as_the_fixed_controls_batch_does(
+    gff14: Aircraft, trim_40mps: TrimResult, seeds: object, words: str
+) -> None:
+    design = design_pilot(gff14, trim_40mps, Pilot())
+    with pytest.raises(InputError, match=words):
+        fly_batch_piloted(
+            *batch_inputs(gff14, trim_40mps),
+            1.0,
+            [design] * COUNT,
+            turbulence="light",
+            seeds=seeds,  # type: ignore[arg-type]
+        )
