@@ -9,6 +9,11 @@ Two loops, each in the form numba compiles (:mod:`gffsim._numba`) and plain Pyth
   :func:`gffsim.dynamics.kernel.observe`), the final state, the stop code and time, and a full
   history for the aircraft that ask for one.
 
+Both fly a pilot in the loop when given one (their ``pilot`` argument; the pilot's law is
+:func:`gffsim.pilot.loop.pilot_command`): one copy of the loop logic, fixed controls or piloted.
+numba compiles the case without a pilot (``pilot`` None) without the pilot's code, so the
+fixed-controls loop is as quick as if the pilot did not exist.
+
 :func:`batch_loop_numpy` is the NumPy path of :func:`batch_loop`: the same kernel functions over
 arrays of aircraft, for machines without numba. It gives the same numbers to rounding.
 
