@@ -74,13 +74,21 @@ def _source(data: dict, dotted: str) -> str:
 
 
 def _shown_rows(out: str) -> dict[str, tuple[list[str], str]]:
-    """``{"mass.mass_kg": (cells of its line, the source under it)}`` from show's table."""
+    """``{"mass.mass_kg": (cells of its line, the source under it)}`` from show's table.
+
+    The columns are read at the header's positions: a line under a field holds its source in
+    the first column and, when a narrow console folds a range, the rest of the range in the
+    last (rich versions fold at different widths).
+    """
     rows: dict[str, tuple[list[str], str]] = {}
     table = key = None
-    for line in out.splitlines():
-        header = re.fullmatch(r"\[([\w.]+)\]\s*", line)
-        if header:
-            table = header.group(1)
+    lines = out.splitlines()
+    header = next(line for line in lines if line.startswith("field and its source"))
+    value_at, range_at = header.index("value"), header.index("plausible range")
+    for line in lines:
+        section = re.fullmatch(r"\[([\w.]+)\]\s*", line)
+        if section:
+            table = section.group(1)
         elif table and (not line.strip() or line.startswith("aspect ratio")):
             break  # the end of the table
         elif table and not line.startswith(" "):
@@ -89,7 +97,10 @@ def _shown_rows(out: str) -> dict[str, tuple[list[str], str]]:
             rows[key] = (cells, "")
         elif key:  # the source, indented under its field, perhaps over several lines
             cells, source = rows[key]
-            rows[key] = (cells, f"{source} {line.strip()}".strip())
+            more_range = line[range_at:].strip()
+            if more_range and len(cells) > 2:
+                cells = [*cells[:2], f"{cells[2]} {more_range}"]
+            rows[key] = (cells, f"{source} {line[:value_at].strip()}".strip())
     return rows
 
 
@@ -105,6 +116,9 @@ def test_show_lists_every_value_with_unit_range_and_source(capsys, name):
     for dotted, value in values.items():
         cells, source = rows[dotted]
         text = f"{value:.6g}" if isinstance(value, float) else str(value)
+        if isinstance(value, list) and len(text) > 20:  # a long list: its size and extent
+            low, high = min(value), max(value)
+            text = f"{len(value)} values, {low:.0f} to {high:.0f}"
         assert cells[1] == text or cells[1].startswith(f"{text} "), (dotted, cells)
         assert source == _source(data, dotted)
     if name == "gff14":  # whole rows against the file and the documented ranges
@@ -335,7 +349,7 @@ def test_show_keeps_every_field_name_of_a_tables_file_readable_at_80_columns(
     assert rows["alpha_deg"] == "17 values, -5 to 19 deg"
     # C_L = -0.01 + 0.05 a - 0.0012 a^2 rises up to a = 20.8 deg: -0.29 at -5, 0.5068 at 19
     assert rows["CL"] == "17 values, -0.29 to 0.507"
-    assert rows["elevator_deg"] == "[-25.0, -12.5, 0.0, 12.5, 25.0]"  # short: shown whole
+    assert rows["elevator_deg"] == "5 values, -25 to 25 deg"  # over 20 characters
     # C_m falls with alpha and elevator: (-5, -25 deg) 0.0424 + 0.001 + 0.125 = 0.1684,
     # (19, +25 deg) 0.0424 - 0.0038 - 0.125 = -0.0864
     assert rows["Cm_elevator"] == "17 rows x 5, -0.0864 to 0.168"

@@ -59,7 +59,7 @@ def _value(data: dict[str, Any], dotted: str) -> Any:
     return node
 
 
-_WHOLE_LIST_CHARACTERS = 32
+_WHOLE_LIST_CHARACTERS = 20
 """A list whose text is longer than this is shown as a summary (count and extent)."""
 _LIST_UNIT_SUFFIXES = {"_deg": "deg", "_us": "us"}
 
