@@ -149,6 +149,43 @@ def _turbulence_ramp_option() -> dict[str, Any]:
     }
 
 
+TRIM_POINT_AIRSPEED_MPS = 40.0  # the GFF's flight-test condition of docs/flight-test.md
+TRIM_POINT_ALTITUDE_M = 100.0
+
+
+def _trim_point(what: str) -> Callable[[F], F]:
+    """``--airspeed`` and ``--altitude`` with the flight-test condition as defaults, for the
+    commands that work at one trim (``what`` names it in the help: ``" of reset00.xml"``)."""
+    options = [
+        click.option(
+            "--airspeed",
+            "airspeed_mps",
+            type=FiniteFloat(0, MAX_AIRSPEED_MPS, min_open=True),
+            default=TRIM_POINT_AIRSPEED_MPS,
+            show_default=True,
+            metavar="MPS",
+            help=f"Trim airspeed{what} [m/s], 0 to {MAX_AIRSPEED_MPS:g}.",
+        ),
+        click.option(
+            "--altitude",
+            "altitude_m",
+            cls=_Deferred,
+            resolve=_altitude_type,
+            default=TRIM_POINT_ALTITUDE_M,
+            show_default=True,
+            metavar="M",
+            help=f"Trim altitude{what} above sea level [m], ISA 0 to 20,000.",
+        ),
+    ]
+
+    def decorate(command: F) -> F:
+        for option in reversed(options):
+            command = option(command)
+        return command
+
+    return decorate
+
+
 def _flight_condition(command: F) -> F:
     """The options that pick an aircraft and a trim condition, shared by several commands."""
     options = [

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from gffsim.cli import MAX_AIRSPEED_MPS, _aircraft_option, _altitude_type, _Deferred
+from gffsim.cli import _aircraft_option, _Deferred, _trim_point
 from gffsim.cli_common import FiniteFloat, OutputPlan, json_text
 from gffsim.cli_identify_transfer_function import parse_band
 from gffsim.errors import InputError, shown
@@ -26,9 +26,6 @@ if TYPE_CHECKING:
     from numpy.typing import NDArray
 
 __all__ = ["design_input"]
-
-DEFAULT_AIRSPEED_MPS = 40.0  # the GFF's flight-test condition of docs/flight-test.md
-DEFAULT_ALTITUDE_M = 100.0
 
 
 def _rows(kind: str, shape: Any, amplitude: float, duration_s: float, rate_hz: float) -> tuple:
@@ -259,25 +256,7 @@ def _plot(path: Path, t: Any, u: Any, title: str) -> None:
 @click.option(
     "--aircraft", cls=_Deferred, resolve=_aircraft_option, show_default=True, metavar="NAME|PATH"
 )
-@click.option(
-    "--airspeed",
-    "airspeed_mps",
-    type=FiniteFloat(0, MAX_AIRSPEED_MPS, min_open=True),
-    default=DEFAULT_AIRSPEED_MPS,
-    show_default=True,
-    metavar="MPS",
-    help=f"Trim airspeed [m/s], 0 to {MAX_AIRSPEED_MPS:g}.",
-)
-@click.option(
-    "--altitude",
-    "altitude_m",
-    cls=_Deferred,
-    resolve=_altitude_type,
-    default=DEFAULT_ALTITUDE_M,
-    show_default=True,
-    metavar="M",
-    help="Trim altitude [m], ISA 0 to 20,000.",
-)
+@_trim_point("")
 @click.option("--out", "out_path", required=True, metavar="FILE.csv", help="The input CSV.")
 @click.option("--plot", "plot_path", metavar="FILE.png", help="A plot of the input.")
 @click.option(

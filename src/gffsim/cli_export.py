@@ -12,14 +12,11 @@ from pathlib import Path
 import click
 from click.core import ParameterSource
 
-from gffsim.cli import MAX_AIRSPEED_MPS, _aircraft_option, _altitude_type, _Deferred
+from gffsim.cli import _aircraft_option, _Deferred, _trim_point
 from gffsim.cli_common import FiniteFloat
 from gffsim.errors import TrimError, shown
 
 __all__ = ["export"]
-
-DEFAULT_AIRSPEED_MPS = 40.0  # the GFF's flight-test condition of docs/flight-test.md
-DEFAULT_ALTITUDE_M = 100.0
 
 
 @click.group("export", invoke_without_command=True)
@@ -41,25 +38,7 @@ def export(context: click.Context) -> None:
     metavar="DIR",
     help="New folder (or an empty one) to write: DIR/aircraft/NAME/NAME.xml and the rest.",
 )
-@click.option(
-    "--airspeed",
-    "airspeed_mps",
-    type=FiniteFloat(0, MAX_AIRSPEED_MPS, min_open=True),
-    default=DEFAULT_AIRSPEED_MPS,
-    show_default=True,
-    metavar="MPS",
-    help=f"Trim airspeed of reset00.xml [m/s], 0 to {MAX_AIRSPEED_MPS:g}.",
-)
-@click.option(
-    "--altitude",
-    "altitude_m",
-    cls=_Deferred,
-    resolve=_altitude_type,
-    default=DEFAULT_ALTITUDE_M,
-    show_default=True,
-    metavar="M",
-    help="Trim altitude of reset00.xml above sea level [m], ISA 0 to 20,000.",
-)
+@_trim_point(" of reset00.xml")
 @click.option(
     "--name",
     "model_name",
