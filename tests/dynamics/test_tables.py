@@ -12,7 +12,7 @@ from gffsim import doublet, pulse, simulate, simulate_batch, trim
 from gffsim.aero import aero_coefficients, coefficient_slopes, max_lift
 from gffsim.aircraft import AeroTables
 from gffsim.dynamics.kernel import coefficients, kernel_parameters
-from gffsim.dynamics.tables import pack, tabulated, tabulated_one
+from gffsim.dynamics.tables import pack, tabulated
 from gffsim.errors import InputError
 
 ALPHA_DEG = np.array([-10.0, -6.0, -2.0, 0.0, 3.0, 7.0, 12.0, 16.0, 18.0, 21.0, 26.0, 35.0])
@@ -59,12 +59,16 @@ def test_the_interpolant_is_monotone_where_the_data_are(stall_tables):
 
 
 def test_one_point_evaluation_equals_the_vectorised_one(stall_tables):
+    # the compiled path evaluates one point at a time, NumPy many at once: the same numbers
     block = pack(stall_tables)
     rng = np.random.default_rng(5)
-    for alpha in rng.uniform(-0.2, 0.65, 200):  # past both ends too: the end cubics continue
-        one = tabulated_one(block, float(alpha), 0.0)
-        many = tabulated(block, np.array([alpha]), 0.0)
-        assert one[1::2] == pytest.approx([float(v[0]) for v in many[1::2]], abs=1e-15)
+    points = rng.uniform(-0.2, 0.65, 200)  # past both ends too: the end cubics continue
+    many = tabulated(block, points, 0.0)
+    for n, alpha in enumerate(points):
+        one = tabulated(block, float(alpha), 0.0)
+        assert [float(v) for v in one[1::2]] == pytest.approx(
+            [float(v[n]) for v in many[1::2]], abs=1e-15
+        )
 
 
 def test_elevator_surface_is_linear_between_columns_by_hand(gff14):

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 
 from gffsim.actuators import servo_rate
 from gffsim.atmosphere import GRAVITY_MPS2, _density_expansion
-from gffsim.dynamics.tables import pack, tabulated, tabulated_one
+from gffsim.dynamics.tables import pack, tabulated
 from gffsim.propulsion import fuel_flow, spool_rate
 
 if TYPE_CHECKING:
@@ -346,7 +346,7 @@ def _coefficients_one(alpha_rad: Any, elevator_rad: Any, p: Any) -> Any:
     cl, cd, cm = _linear_coefficients(alpha_rad, elevator_rad, p)
     if p[P_TABLES] == 0.0:
         return cl, cd, cm
-    has_lift, cl_table, has_drag, cd_table, has_moment, cm_table = tabulated_one(
+    has_lift, cl_table, has_drag, cd_table, has_moment, cm_table = tabulated(
         p[P_TABLES:], alpha_rad, elevator_rad
     )
     if has_lift > 0.0:

@@ -15,9 +15,8 @@ the K alpha knots [rad], C_L and its slopes, C_D and its slopes, C_m and its slo
 zeros when absent), the J elevator knots [rad], and C_m(alpha, delta_e) and its alpha slopes
 (K J each, alpha-major).
 
-:func:`tabulated` is the NumPy evaluation (any parameter layout the kernel's NumPy path uses);
-:func:`tabulated_one` is its one-aircraft twin that numba compiles. They share the arithmetic of
-:func:`hermite` and so give the same numbers.
+:func:`tabulated` evaluates them: NumPy runs it over arrays of points, numba compiles the same
+source for one point, so the two paths give the same numbers.
 """
 
 from __future__ import annotations
@@ -31,7 +30,7 @@ from numpy.typing import NDArray
 if TYPE_CHECKING:
     from gffsim.aircraft.model import AeroTables
 
-__all__ = ["HEADER", "hermite", "pack", "pchip_slopes", "steepest", "tabulated", "tabulated_one"]
+__all__ = ["HEADER", "hermite", "pack", "pchip_slopes", "steepest", "tabulated"]
 
 HEADER = 6
 """Entries before the knots: K, J and the four flags."""
@@ -140,8 +139,26 @@ def _interval(knots: Any, count: int, x: Any) -> Any:
     return np.minimum(np.maximum(np.searchsorted(knots, x, side="right") - 1, 0), count - 2)
 
 
+def _curve(
+    block: Any, values: int, slopes: int, stride: int, k: Any, x0: Any, x1: Any, x: Any
+) -> Any:
+    """One tabulated curve's cubic on interval ``k``: its knot values from entry ``values``,
+    its slopes from ``slopes``, a knot every ``stride`` entries."""
+    return hermite(
+        x0,
+        x1,
+        block[values + k * stride],
+        block[values + (k + 1) * stride],
+        block[slopes + k * stride],
+        block[slopes + (k + 1) * stride],
+        x,
+    )
+
+
 def tabulated(block: Any, alpha_rad: Any, elevator_rad: Any) -> Any:
-    """The tabulated coefficients at ``alpha_rad`` and ``elevator_rad`` (NumPy).
+    """The tabulated coefficients at ``alpha_rad`` and ``elevator_rad``.
+
+    The same source serves NumPy (arrays of points) and numba (one point, compiled).
 
     Parameters
     ----------
@@ -159,107 +176,23 @@ def tabulated(block: Any, alpha_rad: Any, elevator_rad: Any) -> Any:
     """
     count, columns = int(block[0]), int(block[1])
     b = HEADER
-    alpha = np.asarray(alpha_rad, dtype=float)
-    k = _interval(block[b : b + count], count, alpha)
-    x0, x1 = block[b + k], block[b + k + 1]
-    values = []
-    for j in range(3):
-        start = b + (1 + 2 * j) * count
-        values.append(
-            hermite(
-                x0,
-                x1,
-                block[start + k],
-                block[start + k + 1],
-                block[start + count + k],
-                block[start + count + k + 1],
-                alpha,
-            )
-        )
-    cl, cd, cm = values
-    moment_flag = block[_MOMENT]
-    if block[_MOMENT_ELEVATOR] > 0:
-        e = b + 7 * count
-        elevator = np.asarray(elevator_rad, dtype=float)
-        i = _interval(block[e : e + columns], columns, elevator)
-        e0, e1 = block[e + i], block[e + i + 1]
-        v = e + columns
-        d = v + count * columns
-        low = hermite(
-            x0,
-            x1,
-            block[v + k * columns + i],
-            block[v + (k + 1) * columns + i],
-            block[d + k * columns + i],
-            block[d + (k + 1) * columns + i],
-            alpha,
-        )
-        high = hermite(
-            x0,
-            x1,
-            block[v + k * columns + i + 1],
-            block[v + (k + 1) * columns + i + 1],
-            block[d + k * columns + i + 1],
-            block[d + (k + 1) * columns + i + 1],
-            alpha,
-        )
-        cm = low + (elevator - e0) / (e1 - e0) * (high - low)
-        moment_flag = 2.0
-    return block[_LIFT], cl, block[_DRAG], cd, moment_flag, cm
-
-
-def _clamped(index: Any, last: int) -> Any:
-    """``index`` limited to 0 .. ``last`` (one point: the end intervals extended)."""
-    if index < 0:
-        return 0
-    if index > last:
-        return last
-    return index
-
-
-def tabulated_one(block: Any, alpha_rad: float, elevator_rad: float) -> Any:
-    """:func:`tabulated` for one aircraft at one point, in the form numba compiles.
-
-    Parameters
-    ----------
-    block
-        A block of :func:`pack` with K > 0, 1-D (a slice of the kernel's parameter row).
-    alpha_rad, elevator_rad
-        Angle of attack and elevator deflection [rad].
-
-    Returns
-    -------
-    tuple
-        As :func:`tabulated`, floats.
-    """
-    count, columns = int(block[0]), int(block[1])
-    b = HEADER
-    k = _clamped(np.searchsorted(block[b : b + count], alpha_rad, side="right") - 1, count - 2)
+    k = _interval(block[b : b + count], count, alpha_rad)
     x0, x1 = block[b + k], block[b + k + 1]
     s = b + count
-    cl = hermite(x0, x1, block[s + k], block[s + k + 1], block[s + count + k],
-                 block[s + count + k + 1], alpha_rad)  # fmt: skip
+    cl = _curve(block, s, s + count, 1, k, x0, x1, alpha_rad)
     s += 2 * count
-    cd = hermite(x0, x1, block[s + k], block[s + k + 1], block[s + count + k],
-                 block[s + count + k + 1], alpha_rad)  # fmt: skip
+    cd = _curve(block, s, s + count, 1, k, x0, x1, alpha_rad)
     s += 2 * count
-    cm = hermite(x0, x1, block[s + k], block[s + k + 1], block[s + count + k],
-                 block[s + count + k + 1], alpha_rad)  # fmt: skip
+    cm = _curve(block, s, s + count, 1, k, x0, x1, alpha_rad)
     moment_flag = block[_MOMENT]
     if block[_MOMENT_ELEVATOR] > 0:
         e = b + 7 * count
-        i = _clamped(
-            np.searchsorted(block[e : e + columns], elevator_rad, side="right") - 1, columns - 2
-        )
+        i = _interval(block[e : e + columns], columns, elevator_rad)
         e0, e1 = block[e + i], block[e + i + 1]
         v = e + columns
         d = v + count * columns
-        low = hermite(x0, x1, block[v + k * columns + i], block[v + (k + 1) * columns + i],
-                      block[d + k * columns + i], block[d + (k + 1) * columns + i],
-                      alpha_rad)  # fmt: skip
-        high = hermite(x0, x1, block[v + k * columns + i + 1],
-                       block[v + (k + 1) * columns + i + 1], block[d + k * columns + i + 1],
-                       block[d + (k + 1) * columns + i + 1], alpha_rad)  # fmt: skip
+        low = _curve(block, v + i, d + i, columns, k, x0, x1, alpha_rad)
+        high = _curve(block, v + i + 1, d + i + 1, columns, k, x0, x1, alpha_rad)
         cm = low + (elevator_rad - e0) / (e1 - e0) * (high - low)
         moment_flag = 2.0
     return block[_LIFT], cl, block[_DRAG], cd, moment_flag, cm
