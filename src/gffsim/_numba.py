@@ -44,6 +44,7 @@ _FUNCTIONS: tuple[tuple[str, str, bool], ...] = (
     ("gffsim.dynamics.tables", "_curve", False),
     ("gffsim.dynamics.tables", "tabulated", False),
     ("gffsim.dynamics.kernel", "_linear_coefficients", False),
+    ("gffsim.dynamics.kernel", "_tabulated_coefficients", False),
     ("gffsim.dynamics.kernel", "coefficients", False),
     ("gffsim.dynamics.kernel", "body_loads", False),
     ("gffsim.dynamics.kernel", "_rigid_rates_with", False),

@@ -328,17 +328,7 @@ def coefficients(alpha_rad: Any, elevator_rad: Any, p: Any) -> Any:
     block = np.asarray(p[P_TABLES:], dtype=float)
     if block.ndim == 2:  # the transposed rows of a batch: the block is the same in each
         block = block[:, 0]
-    has_lift, cl_table, has_drag, cd_table, has_moment, cm_table = tabulated(
-        block, alpha_rad, elevator_rad
-    )
-    if has_lift:
-        cl = cl_table
-    cd = cd_table if has_drag else p[P_CD0] + p[P_INDUCED] * cl * cl  # eq 17 on the table's C_L
-    if has_moment == 1.0:
-        cm = cm_table + p[P_CM_DE] * elevator_rad
-    elif has_moment == 2.0:
-        cm = cm_table
-    return cl, cd, cm
+    return _tabulated_coefficients(cl, cm, block, alpha_rad, elevator_rad, p)
 
 
 def _coefficients_one(alpha_rad: Any, elevator_rad: Any, p: Any) -> Any:
@@ -346,12 +336,20 @@ def _coefficients_one(alpha_rad: Any, elevator_rad: Any, p: Any) -> Any:
     cl, cd, cm = _linear_coefficients(alpha_rad, elevator_rad, p)
     if p[P_TABLES] == 0.0:
         return cl, cd, cm
+    return _tabulated_coefficients(cl, cm, p[P_TABLES:], alpha_rad, elevator_rad, p)
+
+
+def _tabulated_coefficients(
+    cl: Any, cm: Any, block: Any, alpha_rad: Any, elevator_rad: Any, p: Any
+) -> Any:
+    """C_L, C_D and C_m with the tables' in place of the linear ``cl`` and ``cm`` they replace
+    (both paths: ``block`` is the table block, 1-D)."""
     has_lift, cl_table, has_drag, cd_table, has_moment, cm_table = tabulated(
-        p[P_TABLES:], alpha_rad, elevator_rad
+        block, alpha_rad, elevator_rad
     )
     if has_lift > 0.0:
         cl = cl_table
-    cd = cd_table if has_drag > 0.0 else p[P_CD0] + p[P_INDUCED] * cl * cl
+    cd = cd_table if has_drag > 0.0 else p[P_CD0] + p[P_INDUCED] * cl * cl  # eq 17, table's C_L
     if has_moment == 1.0:
         cm = cm_table + p[P_CM_DE] * elevator_rad
     elif has_moment == 2.0:
